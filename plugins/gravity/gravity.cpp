@@ -5,16 +5,15 @@
 
 namespace {
 
-enum Property : uint32_t { prop_g = 0 };
-
 constexpr usph_property_desc properties[] = {
     usph::sdk::vec3_property("g", "gravitational acceleration vector; in 2D give [gx, gy]", "m/s^2", 0.0, -9.81,
                              0.0, -1.0e4, 1.0e4, USPH_PROP_ANIMATABLE | USPH_PROP_PER_PARTICLE),
 };
+constexpr auto prop_g = usph::sdk::vec3_handle(properties, "g");
 
 void apply_gravity(const usph_pass_context& ctx) {
   const usph_real_view& w = ctx.weight;
-  const usph_real_view& g = ctx.properties[prop_g];
+  const usph_real_view& g = ctx.properties[prop_g.index];
   for (uint32_t a = 0; a < ctx.dimensions; ++a) {
     usph_real* acc = ctx.acceleration[a];
     for (int32_t i = ctx.begin; i < ctx.end; ++i) {

@@ -13,6 +13,41 @@
  * Thread-safety: descriptors are immutable after the entry returns. Pass kernels are called concurrently on
  * disjoint particle ranges and must write only to the particles of their range (gather, never scatter). Stage
  * hooks, max_dt, create and destroy are called from one thread at a time.
+ *
+ * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d. A 1.0 plugin loads unchanged (the
+ * host zero-fills what it lacks).
+ *
+ * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
+ * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
+ * acceleration is m/s^2 as in 3D). A property whose unit reads differently in 2D says so in unit_2d.
+ *
+ * Pair passes: the contract (ABI 1).
+ *  1. Range. A kernel's [begin, end) indexes the whole particle store: particles of every set, boundary
+ *     particles, and particles whose weight for this behavior is 0. The host does not filter, because a behavior
+ *     often prepares data its neighbors read (the fluid packs the volumes of boundary particles, which carry no
+ *     fluid). A kernel skips what it must not change: a particle of weight 0 gets no force from the behavior
+ *     (usph::sdk::for_each_weighted). Only a behavior whose weight is 0 everywhere is skipped as a whole.
+ *  2. Lists. neighbors[neighbor_offsets[i] .. neighbor_offsets[i+1]) are the particles j != i with
+ *     |x_i - x_j| < support (strict; minimum image on periodic axes; 0 for coincident particles), of every set
+ *     that i's set interacts with (the scene's interacts_with), whatever their behaviors or weights. The order is
+ *     deterministic (the same for any thread count). The grid measures distances on shifted copies, so a term
+ *     that needs r < H exactly tests it again.
+ *  3. Who has a list. Outside setup, particles of non-boundary sets that carry a behavior with a pair pass; every
+ *     other particle (boundaries included) has an empty list. In the setup stage every particle has its list.
+ *  4. Lifetime. Lists and particle indices are fixed from the begin stage to the end stage of a step; the host
+ *     sorts particles between steps. Never keep a raw index across steps: keep a particle-index channel, which
+ *     the host remaps on every permutation.
+ *  5. Gather only. A kernel writes only the particles of its range, and reads other particles' values only when
+ *     an earlier stage wrote them (within a stage every behavior's kernels run chunk after chunk).
+ *  6. Pair weights. A pair term of a behavior between i and j is scaled by w_ij = min(w_i, w_j)
+ *     (usph::sdk::pair_weight): symmetric, so a pair force gathered on both sides conserves momentum; equal to w
+ *     where the weight is uniform, so blending is linear; 0 when either side carries none of the behavior. The
+ *     rest of i's weight, w_i - w_ij >= 0, faces a neighbor that is not (fully) of this behavior; the fluid
+ *     treats it as a boundary (a static boundary particle has w = 0). State sums such as the density are
+ *     kinematic and take every neighbor unweighted.
+ *  7. Repetition. Stages begin to solve may run more than once for one step: a rejected step is rolled back and
+ *     retried from begin, and the state of frame 0 is computed once before the first step. Kernels and hooks
+ *     must give the same result for the same inputs (a capture on a weight transition checks its own state).
  */
 #ifndef USPH_ABI_H
 #define USPH_ABI_H
@@ -25,7 +60,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 0
+#define USPH_ABI_MINOR 1
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -80,6 +115,9 @@ typedef struct usph_property_desc {
   uint32_t flags;          /* USPH_PROP_ANIMATABLE | ... */
   uint32_t reserved;       /* zero */
   const char* enum_values; /* USPH_PROP_ENUM only: "name_a|name_b|name_c" */
+  /* 1.1: the unit as it reads in a 2D scene (a slice of unit depth), when it differs from `unit`
+   * ("kg/m^2 per metre of depth"); NULL: the same as in 3D. */
+  const char* unit_2d;
 } usph_property_desc;
 
 /* A property (or weight) as a pass sees it: value of particle i, component c is
@@ -169,7 +207,7 @@ typedef struct usph_pass_context {
   usph_real* position[3];     /* m */
   usph_real* velocity[3];     /* m/s */
   usph_real* acceleration[3]; /* m/s^2, summed over behaviors in the forces stage */
-  usph_real* mass;            /* kg */
+  usph_real* mass;            /* kg; in 2D kg per metre of depth (rest_density * d^2) */
   usph_real* density;         /* kg/m^3 */
   usph_real* pressure;        /* Pa */
   const usph_real* rest_density; /* kg/m^3 as blended from behaviors' rest_density property; NaN where none */
@@ -179,7 +217,8 @@ typedef struct usph_pass_context {
   int32_t set_count;
   int32_t reserved0;
 
-  /* CSR neighbor lists, self excluded: neighbors of i are neighbors[neighbor_offsets[i] .. [i+1]) */
+  /* CSR neighbor lists, self excluded: neighbors of i are neighbors[neighbor_offsets[i] .. [i+1]); see "Pair
+   * passes" at the top for who has a list and what it holds */
   const int32_t* neighbor_offsets;
   const int32_t* neighbors;
 
@@ -192,7 +231,7 @@ typedef struct usph_pass_context {
   int32_t reserved1;
 
   /* this behavior: weight in [0,1] per particle, properties and channels in the descriptor's table order */
-  usph_real_view weight;
+  usph_real_view weight; /* 0 for particles that do not carry the behavior (boundaries always) */
   const usph_real_view* properties;
   const usph_channel_view* channels;
   void* instance; /* what create() returned */

@@ -3,7 +3,8 @@
 //  - constexpr builders for the static descriptor tables (struct_size and the ABI version filled in for you);
 //  - usph::sdk::kernel<&fn>: wraps `void fn(const usph_pass_context&)` (or one returning usph_status) into an
 //    ABI kernel behind an exception firewall: nothing thrown in a plugin ever crosses into the host;
-//  - small accessors for properties, weights and minimum-image distances;
+//  - small accessors for properties, weights and minimum-image distances; typed handles (handles.hpp) and the
+//    neighbor loops and pair weights (neighbors.hpp) of the pair-pass contract in abi.h;
 //  - USPH_PLUGIN_ENTRY / USPH_ADVERTISE_BEHAVIOR: export the one versioned entry and the behavior ids in the
 //    usph_v1 section, so the host can pre-screen a file without loading it.
 //
@@ -20,7 +21,9 @@
 #include <boost/dll/alias.hpp>
 
 #include "usph/abi.h"
+#include "usph/handles.hpp"
 #include "usph/kernels.hpp"
+#include "usph/neighbors.hpp"
 
 namespace usph::sdk {
 
@@ -57,6 +60,13 @@ constexpr usph_property_desc vec3_property(const char* name, const char* doc, co
                                            uint32_t flags = 0) {
   return usph_property_desc{sizeof(usph_property_desc), USPH_PROP_VEC3, name, doc, unit, {x, y, z},
                             min_value, max_value, flags, 0u, nullptr};
+}
+
+// The same property with the unit as it reads in a 2D scene (ABI 1.1), e.g.
+//   unit_in_2d(real_property("areal_density", ..., "kg/m^2", ...), "kg/m per metre of depth")
+constexpr usph_property_desc unit_in_2d(usph_property_desc p, const char* unit_2d) {
+  p.unit_2d = unit_2d;
+  return p;
 }
 
 constexpr usph_channel_desc channel(const char* name, const char* doc, const char* unit, uint32_t type,
@@ -163,6 +173,17 @@ inline double property(const usph_pass_context& ctx, uint32_t k, int32_t i, int 
 
 inline double weight(const usph_pass_context& ctx, int32_t i) {
   return ctx.weight.data[int64_t(i) * ctx.weight.stride];
+}
+
+// Calls f(i, w) for the particles of the kernel's range that carry this behavior (weight w > 0): pair-pass
+// contract item 1 (boundary particles always have weight 0).
+template <class F>
+void for_each_weighted(const usph_pass_context& ctx, F&& f) {
+  const usph_real_view& v = ctx.weight;
+  for (int32_t i = ctx.begin; i < ctx.end; ++i) {
+    const double w = v.data[int64_t(i) * v.stride];
+    if (w > 0.0) f(i, w);
+  }
 }
 
 // A flat real channel's component c as a plain array.

@@ -1,0 +1,95 @@
+// fluid: setup of a fluid at rest. The speed of sound derived from the fluid's height (10 sqrt(2 g H), about 1 %
+// density error; Monaghan 1994 / Becker & Teschner 2007, sec. 3) and the initial compression to hydrostatic
+// equilibrium along y (linearised Tait equation), so that a column does not first collapse and ring.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fluid.hpp"
+
+namespace usph_fluid {
+
+void derive_sound_speed(const usph_pass_context& c) {
+  Instance& in = instance(c);
+  double lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (int32_t i = 0; i < c.particle_count; ++i)
+    if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) {
+      lo = std::min(lo, c.position[1][i]);
+      hi = std::max(hi, c.position[1][i]);
+    }
+  const double height = hi >= lo ? hi - lo + c.spacing : c.spacing;
+  const double g = usph::sdk::get(c, reference_gravity, 0);
+  in.derived_c = 10.0 * std::sqrt(2.0 * g * height);
+  // Warn once when a given speed of sound makes the hydrostatic compression g H / c^2 exceed 3 %.
+  double c_min = std::numeric_limits<double>::max();
+  bool any_given = false;
+  for (int32_t i = 0; i < c.particle_count; ++i)
+    if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) {
+      const double given = usph::sdk::get(c, speed_of_sound, i);
+      if (!std::isnan(given)) any_given = true, c_min = std::min(c_min, given);
+    }
+  std::string msg;
+  if (!any_given) {
+    msg = "speed_of_sound derived: c = " + std::to_string(in.derived_c) + " m/s = 10 sqrt(2 g H) for fluid height H = " +
+          std::to_string(height) + " m, g = " + std::to_string(g) + " m/s^2 (expected density error about " +
+          std::to_string(100.0 * g * height / (in.derived_c * in.derived_c)) + " % at rest)";
+    usph::sdk::report(c, USPH_LOG_INFO, msg.c_str());
+  } else {
+    const double err = g * height / (c_min * c_min);
+    if (err > 0.03) {
+      msg = "speed_of_sound " + std::to_string(c_min) + " m/s is low for a fluid " + std::to_string(height) +
+            " m deep: expect about " + std::to_string(100.0 * err) + " % compression at rest (1 % needs c >= " +
+            std::to_string(std::sqrt(g * height / 0.01)) + " m/s)";
+      usph::sdk::report(c, USPH_LOG_WARNING, msg.c_str());
+    }
+  }
+}
+
+// Moves the fluid down to hydrostatic equilibrium along y. With layers of height d (all fluid particles that
+// start hydrostatically), p(y) = g * integral_y^top rho0(s) ds, each layer compresses by p / (rho0 c^2)
+// (linearised Tait), and a particle moves down by the compression of every layer below it. Without it the
+// column first collapses and rings acoustically for seconds. Layered fluids of different density are handled;
+// side-by-side columns of different height are treated as one.
+void hydrostatic_start(const usph_pass_context& c) {
+  auto starts = [&](int32_t i) {
+    return usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i) && usph::sdk::get(c, hydrostatic, i) > 0.5;
+  };
+  double lo = 1e300, hi = -1e300;
+  for (int32_t i = 0; i < c.particle_count; ++i)
+    if (starts(i)) lo = std::min(lo, c.position[1][i]), hi = std::max(hi, c.position[1][i]);
+  if (!(hi >= lo)) return;
+  const double d = c.spacing, bottom = lo - 0.5 * d;
+  const size_t layers = size_t(std::floor((hi - bottom) / d)) + 1;
+  std::vector<double> rho_sum(layers, 0.0), c2_sum(layers, 0.0), g_sum(layers, 0.0);
+  std::vector<int> count(layers, 0);
+  for (int32_t i = 0; i < c.particle_count; ++i) {
+    if (!starts(i)) continue;
+    const size_t l = std::min(layers - 1, size_t((c.position[1][i] - bottom) / d));
+    const double cs = sound_speed(c, i);
+    rho_sum[l] += usph::sdk::get(c, rest_density, i);
+    c2_sum[l] += cs * cs;
+    g_sum[l] += usph::sdk::get(c, reference_gravity, i);
+    ++count[l];
+  }
+  // Pressure at each layer's centre (from the top down), then the cumulative shift at each layer's bottom.
+  std::vector<double> shift(layers + 1, 0.0), strain(layers, 0.0);
+  double p_top = 0.0;
+  for (size_t l = layers; l-- > 0;) {
+    if (!count[l]) continue;
+    const double rho = rho_sum[l] / count[l], g = g_sum[l] / count[l];
+    const double p = p_top + 0.5 * rho * g * d;
+    strain[l] = p / (rho * c2_sum[l] / count[l]);
+    p_top += rho * g * d;
+  }
+  for (size_t l = 0; l < layers; ++l) shift[l + 1] = shift[l] + strain[l] * d;
+  for (int32_t i = 0; i < c.particle_count; ++i) {
+    if (!starts(i)) continue;
+    const double u = (c.position[1][i] - bottom) / d;
+    const size_t l = std::min(layers - 1, size_t(u));
+    c.position[1][i] -= shift[l] + (u - double(l)) * strain[l] * d;
+  }
+}
+
+}  // namespace usph_fluid

@@ -1,0 +1,282 @@
+// fluid: weakly compressible SPH after Becker & Teschner 2007, "Weakly compressible SPH for free surface flows"
+// (eq. 7 Tait equation of state, eq. 10 artificial viscosity), in the number-density form of Solenthaler &
+// Pajarola 2008 (eq. 4-8), with the laminar viscosity of Morris, Fox & Zhu 1997 (eq. 8), XSPH (Monaghan 1989) and
+// the boundary pressure and friction of Akinci et al. 2012 (eq. 10). Pair terms between fluid particles carry the
+// SDK's pair weight min(w_i, w_j); terms against boundary particles carry w_i.
+#include <algorithm>
+#include <cmath>
+
+#include "fluid.hpp"
+
+namespace usph_fluid {
+
+namespace {
+// Neighbors per block of the pair loops.
+constexpr int kBlock = 64;
+}  // namespace
+
+// ---- begin: pack positions and volumes -----------------------------------------------------------------------
+
+void pack(const usph_pass_context& c) {
+  Instance& in = instance(c);
+  const double* v = usph::sdk::data(c, volume);
+  const bool z = c.dimensions == 3;
+  for (int32_t i = c.begin; i < c.end; ++i)
+    in.packed[size_t(i)] = Packed{c.position[0][i], c.position[1][i], z ? c.position[2][i] : 0.0, v[i]};
+}
+
+// ---- density: rho_i = rho0_i sum_j V_j W_ij (number density; boundary volumes after Akinci) ----------------------
+
+namespace {
+
+template <class G, uint32_t Type>
+[[gnu::always_inline]] inline void density_impl(const usph_pass_context& c, const G& geometry) {
+  const auto k = usph::sdk::kernel_of(c);
+  usph::sdk::NeighborBlock<kBlock, false> b;
+  alignas(64) double vol[kBlock];
+  const Packed* p = instance(c).packed.data();
+  const usph::sdk::PackedPositions<Packed> positions{p};
+  const double w0 = k.value(0.0);
+  const double h2 = k.support_sq;
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    if (usph::sdk::weight(c, i) == 0.0) continue;
+    double sum = p[i].volume * w0;
+    usph::sdk::for_each_neighbor_block(
+        geometry, c, i, positions, b, [&](int q, int32_t j) USPH_ALWAYS_INLINE { vol[q] = p[j].volume; },
+        [&](const usph::sdk::NeighborBlock<kBlock, false>& g, int count) USPH_ALWAYS_INLINE {
+          double s = sum;
+#pragma omp simd reduction(+ : s)
+          for (int q = 0; q < count; ++q) {
+            const bool inside = g.r2[q] < h2;
+            const double W = k.template value_in_support<Type>(std::sqrt(inside ? g.r2[q] : 0.0) * k.inv_support);
+            s += inside ? vol[q] * W : 0.0;
+          }
+          sum = s;
+        });
+    c.density[i] = usph::sdk::get(c, rest_density, i) * sum;
+  }
+}
+
+template <uint32_t Type>
+[[gnu::always_inline]] inline void density_for_kernel(const usph_pass_context& c) {
+  usph::sdk::with_geometry(c, [&](const auto& g) USPH_ALWAYS_INLINE { density_impl<std::decay_t<decltype(g)>, Type>(c, g); });
+}
+
+}  // namespace
+
+USPH_FLUID_CLONES void density(const usph_pass_context& c) {
+  c.kernel == USPH_KERNEL_WENDLAND_C2 ? density_for_kernel<USPH_KERNEL_WENDLAND_C2>(c)
+                                      : density_for_kernel<USPH_KERNEL_CUBIC_SPLINE>(c);
+}
+
+// ---- state: Tait equation of state, pressure clamped at zero, and the per-neighbor terms of the force pass -------
+
+void equation_of_state(const usph_pass_context& c) {
+  Instance& in = instance(c);
+  const double* v = usph::sdk::data(c, volume);
+  const bool z = c.dimensions == 3;
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    PackedState& s = in.state[size_t(i)];
+    s.vx = c.velocity[0][i];
+    s.vy = c.velocity[1][i];
+    s.vz = z ? c.velocity[2][i] : 0.0;
+    if (is_boundary(c, i)) {
+      s.pressure_term = 0.0;
+      s.is_boundary = 1.0;
+      s.boundary_volume = v[i];
+      s.visc_volume = v[i];
+      s.visc_nu = 0.0;  // set per fluid particle from its boundary_viscosity in the force pass
+      s.mass = 0.0;
+      s.av = 0.0;
+      s.weight = 0.0;
+      continue;
+    }
+    const double w = usph::sdk::weight(c, i);
+    double p = 0.0;
+    if (w > 0.0) {
+      const double rho0 = usph::sdk::get(c, rest_density, i);
+      const double cs = sound_speed(c, i);
+      const double gamma = usph::sdk::get(c, tait_gamma, i);
+      const double ratio = c.density[i] / rho0;
+      // Becker & Teschner 2007, eq. 7: p = B ((rho/rho0)^gamma - 1), B = rho0 c^2 / gamma; clamped at 0 so the
+      // free surface does not attract (tensile instability).
+      // gamma = 7 (the default) by multiplication: std::pow costs more than the rest of the pass.
+      const double r2 = ratio * ratio, r4 = r2 * r2;
+      const double powered = gamma == 7.0 ? r4 * r2 * ratio : std::pow(ratio, gamma);
+      p = std::max(0.0, rho0 * cs * cs / gamma * (powered - 1.0));
+      c.pressure[i] = p;
+    }
+    const double rho = c.density[i] > 0.0 ? c.density[i] : 1.0;
+    // Solenthaler & Pajarola 2008: F_i = -sum_j (p_i/delta_i^2 + p_j/delta_j^2) grad W, delta = rho/m.
+    s.pressure_term = p * c.mass[i] * c.mass[i] / (rho * rho);
+    s.is_boundary = 0.0;
+    s.boundary_volume = 0.0;
+    s.visc_volume = c.mass[i] / rho;
+    s.visc_nu = w > 0.0 ? usph::sdk::get(c, viscosity, i) : 0.0;
+    s.mass = c.mass[i];
+    s.av = w > 0.0 ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
+    s.weight = w;
+  }
+}
+
+// ---- forces: symmetric pressure force, Morris 1997 viscosity, Akinci boundary pressure and friction, XSPH --------
+
+namespace {
+
+// The force pass's j-side data of one block, as arrays (about 6 KiB on the stack).
+struct StateBlock {
+  alignas(64) double vx[kBlock], vy[kBlock], vz[kBlock];
+  alignas(64) double pressure_term[kBlock], is_boundary[kBlock], boundary_volume[kBlock], visc_volume[kBlock];
+  alignas(64) double visc_nu[kBlock], mass[kBlock], av[kBlock], weight[kBlock];
+};
+
+// Per-particle sums of the force pass.
+struct Sums {
+  double ax = 0, ay = 0, az = 0, sx = 0, sy = 0, sz = 0;
+};
+
+template <class G, bool Xsph, uint32_t Type>
+[[gnu::always_inline]] inline void forces_impl(const usph_pass_context& c, const G& geometry) {
+  constexpr bool three = G::dims == 3;
+  const auto k = usph::sdk::kernel_of(c);
+  usph::sdk::NeighborBlock<kBlock> nb;
+  StateBlock g;
+  const Instance& in = instance(c);
+  const Packed* p = in.packed.data();
+  const PackedState* st = in.state.data();
+  const usph::sdk::PackedPositions<Packed> positions{p};
+  const double h = 0.5 * c.support;
+  const double eps2 = 0.01 * h * h;
+  const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
+  double* dv[3] = {nullptr, nullptr, nullptr};
+  if constexpr (Xsph)
+    for (uint32_t a = 0; a < 3; ++a) dv[a] = usph::sdk::data(c, xsph_dv, a);
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    const double w = usph::sdk::weight(c, i);
+    if (w == 0.0 || is_boundary(c, i)) continue;
+    const PackedState si = st[i];
+    const double rho = c.density[i];
+    const double rho0 = usph::sdk::get(c, rest_density, i);
+    const double m = c.mass[i];
+    const double pr = c.pressure[i];
+    // Pressure coefficients: fluid neighbors m_i p_i/rho_i^2 + term_j/m_i; boundary neighbors get the particle's
+    // own pressure mirrored at rest density, times psi_b = rho0 V_b (Akinci 2012, eq. 10).
+    const double own = m * pr / (rho * rho);
+    const double inv_m = 1.0 / m;
+    const double mirror = rho0 * pr * (1.0 / (rho * rho) + 1.0 / (rho0 * rho0));
+    const double nu = si.visc_nu;
+    const double nu_b2 = 2.0 * usph::sdk::get(c, boundary_viscosity, i);
+    const double inv_rho = 1.0 / rho;
+    const double av = si.av;
+    Sums t;
+    // Gather the j-side data of a block into arrays, then a loop without indirect access computes the pair
+    // terms, which the compiler vectorizes (the order of the sums is fixed per build).
+    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE {
+      const PackedState& sj = st[j];
+      g.vx[q] = si.vx - sj.vx;
+      g.vy[q] = si.vy - sj.vy;
+      if constexpr (three) g.vz[q] = si.vz - sj.vz;
+      g.pressure_term[q] = sj.pressure_term;
+      g.is_boundary[q] = sj.is_boundary;
+      g.boundary_volume[q] = sj.boundary_volume;
+      g.visc_volume[q] = sj.visc_volume;
+      g.visc_nu[q] = sj.visc_nu;
+      g.mass[q] = sj.mass;
+      g.av[q] = sj.av;
+      g.weight[q] = sj.weight;
+    };
+    auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
+      // Locals seeded with the running sums (a reduction cannot name a captured variable).
+      double ax = t.ax, ay = t.ay, az = t.az, sx = t.sx, sy = t.sy, sz = t.sz;
+#pragma omp simd reduction(+ : ax, ay, az, sx, sy, sz)
+      for (int q = 0; q < count; ++q) {
+        const double dx = b.dx[q], dy = b.dy[q], dz = three ? b.dz[q] : 0.0;
+        const double r2_pair = b.r2[q];
+        // Coincident particles exert no pressure or viscous force (grad W = 0) and would divide by zero; such
+        // pairs (and any beyond the support) get a harmless r and a zero factor.
+        const bool inside = r2_pair < h2 && r2_pair > 0.0;
+        const double r2 = inside ? r2_pair : quarter_h2;
+        const double r = std::sqrt(r2);
+        // One division for both reciprocals: X = 1 / (r (r^2 + eps^2)).
+        const double X = 1.0 / (r * (r2 + eps2));
+        const double inv_den = X * r;
+        // grad W = f * (dx, dy, dz)
+        const double f =
+            inside ? k.template derivative_over_r_in_support<Type>(r * k.inv_support, X * (r2 + eps2)) : 0.0;
+        // The pair weight of fluid-fluid terms; boundary neighbors (weight 0) take the particle's own weight.
+        const double wij = usph::sdk::pair_weight(w, g.weight[q]);
+        const double wb = w * g.is_boundary[q];
+        const double vv = g.visc_volume[q];
+        const double press = wij * (own + g.pressure_term[q] * inv_m) + w * g.boundary_volume[q] * mirror;
+        // Morris et al. 1997, eq. 8 with mu = rho nu: m_j (nu_i / rho_j + nu_j / rho_i) (x_ij . grad W) /
+        // (r^2 + 0.01 h^2) v_ij, symmetric in i and j so that momentum is conserved; boundaries: 2 nu_b V_b.
+        const double visc_coef = wij * (nu * vv + g.visc_nu[q] * g.mass[q] * inv_rho) + wb * nu_b2 * vv;
+        const double visc = visc_coef * f * r2 * inv_den;
+        const double vx = g.vx[q], vy = g.vy[q], vz = three ? g.vz[q] : 0.0;
+        const double vdotx = three ? vx * dx + vy * dy + vz * dz : vx * dx + vy * dy;
+        // a_i -= m_j Pi_ij grad W, Pi_ij = -alpha h c_avg v.x / (rho_avg (r^2 + eps h^2)) for approaching pairs,
+        // with 1 / rho_avg taken as the mean of 1/rho_i and 1/rho_j (symmetric, no division per pair).
+        const double art_coef = wij * 0.25 * (av + g.av[q]) * (g.mass[q] * inv_rho + vv) + wb * av * vv;
+        const double artificial = art_coef * std::min(vdotx, 0.0) * inv_den * f;
+        ax += (artificial - press * f) * dx + visc * vx;
+        ay += (artificial - press * f) * dy + visc * vy;
+        if constexpr (three) az += (artificial - press * f) * dz + visc * vz;
+        if constexpr (Xsph) {
+          // Monaghan 1989: v_i += eps sum_j m_j (1/rho)_avg (v_j - v_i) W_ij over fluid neighbors, with the pair
+          // mean of 1/rho as in the artificial viscosity, so that the correction conserves momentum.
+          const double wv =
+              inside ? wij * 0.5 * (g.mass[q] * inv_rho + vv) * k.template value_in_support<Type>(r * k.inv_support)
+                     : 0.0;
+          sx -= wv * vx;
+          sy -= wv * vy;
+          if constexpr (three) sz -= wv * vz;
+        }
+      }
+      t = Sums{ax, ay, az, sx, sy, sz};
+    };
+    usph::sdk::for_each_neighbor_block(geometry, c, i, positions, nb, gather, compute);
+    c.acceleration[0][i] += t.ax;
+    c.acceleration[1][i] += t.ay;
+    if constexpr (three) c.acceleration[2][i] += t.az;
+    if constexpr (Xsph) {
+      const double e = usph::sdk::get(c, xsph, i);
+      dv[0][i] = e * t.sx;
+      dv[1][i] = e * t.sy;
+      dv[2][i] = e * t.sz;
+    }
+  }
+}
+
+bool xsph_on(const usph_pass_context& c) {
+  // Uniform zero is the common case: skip the XSPH sums entirely.
+  return !(usph::sdk::uniform(c, xsph) && usph::sdk::get(c, xsph, 0) == 0.0);
+}
+
+template <uint32_t Type>
+[[gnu::always_inline]] inline void forces_for_kernel(const usph_pass_context& c) {
+  const bool x = xsph_on(c);
+  usph::sdk::with_geometry(c, [&](const auto& geometry) USPH_ALWAYS_INLINE {
+    using G = std::decay_t<decltype(geometry)>;
+    x ? forces_impl<G, true, Type>(c, geometry) : forces_impl<G, false, Type>(c, geometry);
+  });
+}
+
+}  // namespace
+
+USPH_FLUID_CLONES void forces(const usph_pass_context& c) {
+  c.kernel == USPH_KERNEL_WENDLAND_C2 ? forces_for_kernel<USPH_KERNEL_WENDLAND_C2>(c)
+                                      : forces_for_kernel<USPH_KERNEL_CUBIC_SPLINE>(c);
+}
+
+// ---- integrate: apply the XSPH correction after the host's update ---------------------------------------------
+
+void apply_xsph(const usph_pass_context& c) {
+  if (!xsph_on(c)) return;
+  for (uint32_t a = 0; a < c.dimensions; ++a) {
+    const double* dv = usph::sdk::data(c, xsph_dv, a);
+    for (int32_t i = c.begin; i < c.end; ++i)
+      if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) c.velocity[a][i] += dv[i];
+  }
+}
+
+}  // namespace usph_fluid
