@@ -13,7 +13,9 @@
 
 namespace {
 
-std::string shear_box(const std::string& fluid, const std::string& scene_keys) {
+// up and down: the two blocks' behavior entries (plain names, or {use: NAME, weight: ...}).
+std::string shear_box(const std::string& fluid, const std::string& scene_keys, const std::string& up = "water",
+                      const std::string& down = "heavy") {
   const std::string path = testing::TempDir() + "shear_box.yaml";
   std::ofstream(path) << "scene: {dimensions: 2, end: 0.2, particle_spacing: 0.05, periodic: {x: [0, 1], y: [0, 1]}" +
                              scene_keys + "}\n"
@@ -21,8 +23,8 @@ std::string shear_box(const std::string& fluid, const std::string& scene_keys) {
                          "  water: {plugin: fluid, " + fluid + "}\n"
                          "  heavy: {plugin: fluid, rest_density: 2500, " + fluid + "}\n"
                          "sets:\n"
-                         "  up: {shape: {box: {min: [0, 0], max: [0.5, 1]}}, velocity: [0.2, 0.5], behaviors: [water]}\n"
-                         "  down: {shape: {box: {min: [0.5, 0], max: [1, 1]}}, velocity: [-0.2, -0.5], behaviors: [heavy]}\n";
+                         "  up: {shape: {box: {min: [0, 0], max: [0.5, 1]}}, velocity: [0.2, 0.5], behaviors: [" + up + "]}\n"
+                         "  down: {shape: {box: {min: [0.5, 0], max: [1, 1]}}, velocity: [-0.2, -0.5], behaviors: [" + down + "]}\n";
   return path;
 }
 
@@ -41,8 +43,9 @@ std::array<double, 3> momentum(const usph::core::Simulation& sim, double& scale)
 
 }  // namespace
 
-void check_momentum(const std::string& fluid, const std::string& scene_keys = "") {
-  auto run = validation::load(shear_box(fluid, scene_keys), 0.05);
+void check_momentum(const std::string& fluid, const std::string& scene_keys = "", const std::string& up = "water",
+                    const std::string& down = "heavy") {
+  auto run = validation::load(shear_box(fluid, scene_keys, up, down), 0.05);
   run->sim->setup();
   double scale0;
   const auto p0 = momentum(*run->sim, scale0);
@@ -72,6 +75,19 @@ TEST(FluidConformance, WendlandKernelConservesMomentum) {
 
 TEST(FluidConformance, XsphCorrectionConservesMomentum) {
   check_momentum("viscosity: 0.01, xsph: 0.05, speed_of_sound: 20, hydrostatic_start: false");
+}
+
+// The SDK's pair weight min(w_i, w_j) is symmetric, so blocks that carry the fluid only in part (and with different
+// weights) still conserve momentum: a one-sided weight (w_i alone) would not, since F_ij w_i != F_ji w_j.
+TEST(FluidConformance, PartialWeightsConserveMomentum) {
+  check_momentum("viscosity: 0.01, artificial_viscosity: 0.5, xsph: 0.05, speed_of_sound: 20, hydrostatic_start: false",
+                 "", "{use: water, weight: 0.3}", "{use: heavy, weight: 0.8}");
+}
+
+// The same with weights that change during the run (per-particle weight channel, re-evaluated every step).
+TEST(FluidConformance, FadingWeightsConserveMomentum) {
+  check_momentum("viscosity: 0.01, artificial_viscosity: 0.5, speed_of_sound: 20, hydrostatic_start: false", "",
+                 "{use: water, weight: [[0, 1], [0.2, 0.2]]}", "{use: heavy, weight: [[0, 0.4], [0.2, 1]]}");
 }
 
 TEST(FluidConformance, SameResultWithOneAndTwoThreads) {
