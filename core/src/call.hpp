@@ -1,6 +1,7 @@
 // Internal: one behavior descriptor as the scheduler runs it (all instances of that plugin behavior merged).
 #pragma once
 
+#include <atomic>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -13,7 +14,13 @@ struct Simulation::HostContext {
   Simulation* sim = nullptr;
   int call = -1;
   int pass = -1;  // -1: a hook or max_dt
+  // Reports are collapsed per stage, since every chunk of a pass tends to say the same thing: an error is kept
+  // (with its count) for the failure message; a repeated warning or info line is printed once, then counted.
   std::string last_error;
+  int64_t error_count = 0;
+  std::string last_report;
+  int32_t last_level = 0;
+  int64_t repeats = 0;
 };
 
 struct Simulation::Call {
@@ -47,11 +54,35 @@ struct Simulation::Call {
   usph_pass_context ctx{};            // refreshed after every permutation
 };
 
+// The first plugin failure of an attempt (under the mutex), and how many kernel calls of that pass failed.
 struct Simulation::Failure {
   std::mutex mutex;
   bool failed = false;
   bool non_finite = false;
-  std::string message;
+  int call = -1;
+  int pass = -1;  // -1: a hook or max_dt
+  std::string pass_name;
+  uint32_t stage = 0;
+  usph_status status = USPH_OK;
+  double time = 0.0;
+  int64_t failed_calls = 0;
+  int64_t total_calls = 1;  // chunks the stage ran the pass on
+  void clear() {
+    failed = non_finite = false;
+    call = pass = -1;
+    failed_calls = 0;
+    total_calls = 1;
+  }
+};
+
+// The first non-finite value a checked attempt found (check_passes), and who wrote it.
+struct Simulation::Producer {
+  std::atomic<bool> found{false};
+  uint32_t stage = 0;
+  std::string who;      // "behavior 'x' (file) pass 'p'", or the host's integration
+  std::string channel;  // channel name (component appended)
+  int32_t particle = -1;
+  int64_t count = 0;    // non-finite values in the range where it was found
 };
 
 }  // namespace usph::core

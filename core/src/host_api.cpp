@@ -18,10 +18,25 @@ struct HostApi {
     const Simulation::Call& call = *sim.calls_[size_t(h->call)];
     std::string tag = std::string(call.desc->id);
     if (h->pass >= 0) tag += "/" + std::string(call.desc->passes[h->pass].name);
-    const std::string text = "[" + tag + "] " + (message ? message : "");
+    const std::string msg = message ? message : "";
     std::lock_guard<std::mutex> lock(sim.failure_->mutex);
-    if (level >= USPH_LOG_ERROR) h->last_error = message ? message : "";
-    if (sim.log_) sim.log_(level, text);
+    // Errors go into the failure message (or are printed at the end of the stage), once, with their count.
+    if (level >= USPH_LOG_ERROR) {
+      if (h->error_count == 0 || h->last_error != msg) h->last_error = msg, h->error_count = 0;
+      ++h->error_count;
+      return;
+    }
+    // A line repeated by every chunk is printed once; the end of the stage says how many more times it came.
+    if (msg == h->last_report && level == h->last_level && !msg.empty()) {
+      ++h->repeats;
+      return;
+    }
+    if (h->repeats > 0 && sim.log_)
+      sim.log_(h->last_level, "[" + tag + "] repeated " + std::to_string(h->repeats) + " more times: " + h->last_report);
+    h->last_report = msg;
+    h->last_level = level;
+    h->repeats = 0;
+    if (sim.log_) sim.log_(level, "[" + tag + "] " + msg);
   }
 
   static usph_status ragged_resize(void* hc, uint32_t channel, const int32_t* counts) {

@@ -163,6 +163,27 @@ void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32
   if (spec_.type == ChannelType::particle_index) remap_indices(old_to_new);
 }
 
+const std::vector<std::string>& builtin_channel_names() {
+  static const std::vector<std::string> names = {"position", "velocity", "acceleration", "mass",     "density",
+                                                 "pressure", "rest_density", "set_index",  "global_id"};
+  return names;
+}
+
+std::string reserved_channel_reason(const std::string& name) {
+  const auto& b = builtin_channel_names();
+  if (std::find(b.begin(), b.end(), name) != b.end()) {
+    std::string list;
+    for (const auto& n : b) list += (list.empty() ? "" : ", ") + n;
+    return "'" + name + "' is a built-in channel of the host (" + list +
+           "), which a behavior reads and writes through usph_pass_context; give the behavior's own channel a name "
+           "of its own (prefix it with the behavior id)";
+  }
+  if (name.find('.') != std::string::npos)
+    return "'" + name + "' contains '.', which is reserved for the channels the host makes (weight.BEHAVIOR, "
+           "BEHAVIOR.PROPERTY); use a C identifier";
+  return "";
+}
+
 ParticleStore::ParticleStore() {
   auto builtin = [&](const char* name, const char* doc, const char* unit, ChannelType type, uint32_t comps,
                      double def = 0.0, bool persistent = true) {

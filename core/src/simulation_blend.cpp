@@ -51,7 +51,7 @@ void Simulation::plan_blend() {
         const ChannelSpec& cs = store_.channel(k).spec();
         if (cs.type == ChannelType::real && cs.components == 1 && !cs.ragged) names += (names.empty() ? "" : ", ") + cs.name;
       }
-      throw SimulationError(t.origin + what + ": driver '" + t.driver +
+      throw SetupError(t.origin + what + ": driver '" + t.driver +
                             "' is not a scalar real channel (expected time or one of: " + names + ")");
     }
     t.channel = *id;

@@ -34,7 +34,7 @@ const char* pass_kind_name(uint32_t k) {
 }  // namespace
 
 Simulation::Simulation(SimulationSettings settings)
-    : settings_(settings), failure_(std::make_unique<Failure>()) {
+    : settings_(settings), failure_(std::make_unique<Failure>()), producer_(std::make_unique<Producer>()) {
   if (settings_.dimensions != 2 && settings_.dimensions != 3)
     throw std::invalid_argument("dimensions must be 2 or 3");
   if (!(settings_.spacing > 0.0)) throw std::invalid_argument("particle spacing must be > 0");
@@ -128,10 +128,12 @@ void Simulation::allocate_channels() {
       s.ragged = (cd.flags & USPH_CHANNEL_RAGGED) != 0;
       s.output = (cd.flags & USPH_CHANNEL_NO_OUTPUT) == 0;
       s.default_value = cd.default_value;
+      if (const std::string why = reserved_channel_reason(s.name); !why.empty())
+        throw PluginError(std::string("behavior '") + d.id + "' (" + c->source + ") declares channel " + why);
       try {
         c->channel_ids.push_back(store_.add_channel(s));
       } catch (const std::invalid_argument& e) {
-        throw SimulationError(std::string("behavior '") + d.id + "' (" + c->source + "): " + e.what());
+        throw PluginError(std::string("behavior '") + d.id + "' (" + c->source + "): " + e.what());
       }
     }
     c->contexts.assign(size_t(d.pass_count) + 1, HostContext{});
@@ -159,18 +161,26 @@ void Simulation::create_instances() {
     info.instance_name = name.c_str();
     const usph_status st = c.desc->create(&info, &c.instance);
     if (st != USPH_OK)
-      throw SimulationError(std::string("behavior '") + c.desc->id + "' (" + c.source +
-                            ") could not create its instance '" + name + "' (status " + std::to_string(st) + ")");
+      throw PluginError(std::string("behavior '") + c.desc->id + "' (" + c.source + ") could not create its instance '" +
+                        name + "' (status " + std::to_string(st) + ")" +
+                        (c.contexts.back().last_error.empty() ? "" : ": " + c.contexts.back().last_error));
     c.created = true;
   }
 }
 
-void Simulation::setup() {
-  if (setup_done_) throw std::logic_error("setup called twice");
+void Simulation::prepare() {
+  if (prepared_) return;
   if (store_.size() == 0) throw SimulationError("the scene has no particles");
   allocate_channels();
   plan_blend();
   evaluate_blend(true);
+  create_instances();
+  prepared_ = true;
+}
+
+void Simulation::setup() {
+  if (setup_done_) throw std::logic_error("setup called twice");
+  prepare();
   set_is_boundary_.assign(sets_.size(), 0);
   for (size_t s = 0; s < sets_.size(); ++s) set_is_boundary_[s] = sets_[s].boundary ? 1 : 0;
 
@@ -204,7 +214,7 @@ void Simulation::setup() {
     try {
       grid_ = std::make_unique<NeighborGrid>(gs);
     } catch (const std::invalid_argument& e) {
-      throw SimulationError(e.what());
+      throw SetupError(e.what());
     }
   }
 
@@ -221,12 +231,28 @@ void Simulation::setup() {
   });
   store_.permute(order);
 
-  create_instances();
   if (grid_) sort_and_build(true);
   refresh_views();
   build_clusters();
   run_stage(USPH_STAGE_SETUP);
+  compute_initial_state();
   setup_done_ = true;
+}
+
+void Simulation::compute_initial_state() {
+  // The state a first frame shows: this step's lists, then the stages up to state (the first step redoes them).
+  if (needs_neighbors_) {
+    sort_and_build(false);
+    refresh_views();
+    build_clusters();
+    refresh_views();
+  }
+  failure_->failed = false;
+  if (timeline_dynamic_) evaluate_blend(false);
+  run_stage(USPH_STAGE_BEGIN);
+  run_stage(USPH_STAGE_DENSITY);
+  run_stage(USPH_STAGE_STATE);
+  if (failure_->failed) throw PluginError(failure_text());
 }
 
 double Simulation::mean_neighbors() const {

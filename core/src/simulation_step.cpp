@@ -1,5 +1,6 @@
 // Simulation: the per-step pipeline (neighbors, stages, dt, integration, rollback).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -159,33 +160,78 @@ void Simulation::sort_and_build(bool setup) {
   neighbor_seconds_ += seconds_since(t0);
 }
 
-void Simulation::fail_plugin(const Call& c, const char* pass, uint32_t stage, usph_status status) {
+void Simulation::fail_plugin(const Call& c, int pass, const char* name, uint32_t stage, usph_status status) {
   std::lock_guard<std::mutex> lock(failure_->mutex);
-  if (failure_->failed) return;
+  int index = -1;
+  for (size_t k = 0; k < calls_.size(); ++k)
+    if (calls_[k].get() == &c) index = int(k);
+  if (failure_->failed) {
+    if (failure_->call == index && failure_->pass == pass) ++failure_->failed_calls;
+    return;
+  }
   failure_->failed = true;
   failure_->non_finite = status == USPH_NON_FINITE;
+  failure_->call = index;
+  failure_->pass = pass;
+  failure_->pass_name = name;
+  failure_->stage = stage;
+  failure_->status = status;
+  failure_->time = time_;
+  failure_->failed_calls = 1;
+}
+
+std::string Simulation::failure_text() const {
+  const Failure& f = *failure_;
+  if (!f.failed || f.call < 0) return "";
+  const Call& c = *calls_[size_t(f.call)];
+  const HostContext& h = f.pass >= 0 ? c.contexts[size_t(f.pass)] : c.contexts.back();
   std::ostringstream os;
-  os << "behavior '" << c.desc->id << "' (" << c.source << ") failed in " << pass << " (stage " << stage_label(stage)
-     << ") at t = " << time_ << " s: " << status_name(status);
-  std::string detail;
-  for (const HostContext& h : c.contexts)
-    if (!h.last_error.empty()) detail = h.last_error;
-  if (!detail.empty()) os << ": " << detail;
-  failure_->message = os.str();
+  os << "behavior '" << c.desc->id << "' (" << c.source << ") failed in " << f.pass_name << " (stage "
+     << stage_label(f.stage) << ") at t = " << f.time << " s: " << status_name(f.status);
+  if (!h.last_error.empty()) os << ": " << h.last_error;
+  // Once, with the count: every chunk of a pass tends to fail the same way.
+  if (f.total_calls > 1) os << " (in " << f.failed_calls << " of " << f.total_calls << " chunks)";
+  return os.str();
+}
+
+void Simulation::flush_reports(const char* where) {
+  if (!log_) return;
+  for (size_t k = 0; k < calls_.size(); ++k) {
+    Call& c = *calls_[k];
+    for (size_t p = 0; p < c.contexts.size(); ++p) {
+      HostContext& h = c.contexts[p];
+      const bool consumed = failure_->failed && failure_->call == int(k) &&
+                            (failure_->pass >= 0 ? size_t(failure_->pass) == p : p + 1 == c.contexts.size());
+      const std::string tag = std::string("[") + c.desc->id + (h.pass >= 0 ? std::string("/") + c.desc->passes[h.pass].name : "") + "] ";
+      if (h.error_count > 0 && !consumed)
+        log_(USPH_LOG_ERROR, tag + h.last_error + (h.error_count > 1 ? " (reported " + std::to_string(h.error_count) + " times)" : ""));
+      if (h.repeats > 0)
+        log_(h.last_level, tag + "repeated " + std::to_string(h.repeats) + " more times in " + where + ": " + h.last_report);
+      if (!consumed) h.last_error.clear(), h.error_count = 0;
+      h.last_report.clear();
+      h.repeats = 0;
+    }
+  }
 }
 
 void Simulation::run_pass_all(Call& c, uint32_t p) {
   const usph_pass_desc& pd = c.desc->passes[p];
   const int32_t count = pd.kind == USPH_PASS_CLUSTER ? c.ctx.cluster_count : store_.size();
   const int32_t grain = pd.kind == USPH_PASS_CLUSTER ? 1 : chunk;
+  std::atomic<int64_t> chunks{0};
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, count, grain), [&](const tbb::blocked_range<int32_t>& r) {
+    chunks.fetch_add(1, std::memory_order_relaxed);
     usph_pass_context x = c.ctx;
     x.begin = r.begin();
     x.end = r.end();
     x.host_context = &c.contexts[p];
     const usph_status st = pd.kernel(&x);
-    if (st != USPH_OK) fail_plugin(c, pd.name, pd.stage, st);
+    if (st != USPH_OK) fail_plugin(c, int(p), pd.name, pd.stage, st);
+    if (checking_ && pd.kind != USPH_PASS_CLUSTER) check_outputs(&c, int(p), pd.stage, r.begin(), r.end());
   });
+  if (failure_->failed && failure_->call >= 0 && calls_[size_t(failure_->call)].get() == &c && failure_->pass == int(p))
+    failure_->total_calls = chunks.load();
+  if (checking_ && pd.kind == USPH_PASS_CLUSTER) check_outputs(&c, int(p), pd.stage, 0, store_.size());
 }
 
 void Simulation::run_stage(uint32_t stage) {
@@ -213,7 +259,8 @@ void Simulation::run_stage(uint32_t stage) {
       x.end = store_.size();
       x.host_context = &c.contexts.back();
       const usph_status st = c.desc->stage_hook(&x, stage);
-      if (st != USPH_OK) fail_plugin(c, "stage hook", stage, st);
+      if (st != USPH_OK) fail_plugin(c, -1, "stage hook", stage, st);
+      if (checking_) check_outputs(&c, -1, stage, 0, store_.size());
       if (failure_->failed) break;
     }
     for (uint32_t p = 0; p < c.desc->pass_count; ++p)
@@ -222,7 +269,9 @@ void Simulation::run_stage(uint32_t stage) {
   }
   // Per chunk, every active behavior's kernel for this stage in turn, while the chunk is in cache.
   if (n_items > 0 && !failure_->failed) {
+    std::atomic<int64_t> chunks{0};
     tbb::parallel_for(tbb::blocked_range<int32_t>(0, store_.size(), chunk), [&](const tbb::blocked_range<int32_t>& r) {
+      chunks.fetch_add(1, std::memory_order_relaxed);
       for (int k = 0; k < n_items; ++k) {
         Call& c = *items[k].call;
         const usph_pass_desc& pd = c.desc->passes[items[k].pass];
@@ -231,12 +280,14 @@ void Simulation::run_stage(uint32_t stage) {
         x.end = r.end();
         x.host_context = &c.contexts[items[k].pass];
         const usph_status st = pd.kernel(&x);
+        if (checking_) check_outputs(&c, int(items[k].pass), stage, r.begin(), r.end());
         if (st != USPH_OK) {
-          fail_plugin(c, pd.name, stage, st);
+          fail_plugin(c, int(items[k].pass), pd.name, stage, st);
           return;
         }
       }
     });
+    if (failure_->failed) failure_->total_calls = chunks.load();
   }
   for (auto& cp : calls_) {
     if (!cp->active || failure_->failed) continue;
@@ -246,10 +297,8 @@ void Simulation::run_stage(uint32_t stage) {
   if (stage == USPH_STAGE_SETUP)
     for (size_t k = 0; k < calls_.size(); ++k) calls_[k]->active = restore[k] != 0;
   stage_seconds_[stage] += seconds_since(t0);
-  if (failure_->failed && !failure_->non_finite) {
-    const std::string msg = failure_->message;
-    throw SimulationError(msg);
-  }
+  flush_reports((std::string("stage ") + stage_label(stage)).c_str());
+  if (failure_->failed && !failure_->non_finite) throw PluginError(failure_text());
 }
 
 double Simulation::choose_dt(double cap, DtLimit& why, int32_t& culprit) {
@@ -305,8 +354,9 @@ double Simulation::choose_dt(double cap, DtLimit& why, int32_t& culprit) {
     usph_real m = std::numeric_limits<double>::infinity();
     const usph_status st = c.desc->max_dt(&x, &m);
     if (st != USPH_OK) {
-      fail_plugin(c, "max_dt", USPH_STAGE_FORCES, st);
-      throw SimulationError(failure_->message);
+      fail_plugin(c, -1, "max_dt", USPH_STAGE_FORCES, st);
+      flush_reports("max_dt");
+      throw PluginError(failure_text());
     }
     if (m > 0.0 && m < dt) dt = m, why = DtLimit::behavior, culprit = -1;
   }
@@ -330,7 +380,7 @@ void Simulation::stop(const std::string& reason, int32_t i) {
   throw SimulationError(os.str());
 }
 
-bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what) {
+bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what, bool& non_finite) {
   const int32_t n = store_.size();
   const int dims = settings_.dimensions;
   const int32_t* set_of = store_.sets();
@@ -356,6 +406,7 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what)
         if (plen[a] > 0.0) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
       }
   });
+  if (checking_) check_outputs(nullptr, -1, USPH_STAGE_INTEGRATE, 0, n);
   run_stage(USPH_STAGE_INTEGRATE);
   // A step is bad when state is non-finite or a particle would cross more than the support radius per step.
   double limit2 = support() * support() / (dt * dt);
@@ -375,6 +426,7 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what)
         return best;
       },
       [](int32_t a, int32_t b) { return std::min(a, b); });
+  non_finite = failure_->non_finite;
   if (first_bad == n && !failure_->failed) return true;
   if (first_bad < n) {
     bad = first_bad;
@@ -384,8 +436,10 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what)
       v2 += v[a][first_bad] * v[a][first_bad];
       finite = finite && std::isfinite(x[a][first_bad]);
     }
-    if (!finite || !std::isfinite(v2))
+    if (!finite || !std::isfinite(v2)) {
       what = "non-finite position or velocity";
+      non_finite = true;
+    }
     else {
       std::ostringstream os;
       if (settings_.max_speed > 0.0 && v2 > settings_.max_speed * settings_.max_speed)
@@ -399,7 +453,7 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what)
     }
   } else {
     bad = -1;
-    what = failure_->message;
+    what = failure_text();
   }
   // Roll back to the state before the step.
   for (int a = 0; a < 3; ++a) {
@@ -419,12 +473,20 @@ void Simulation::step(double limit) {
   }
   // cap: the retry bound after a rejected step; infinite on the first attempt.
   double cap = std::numeric_limits<double>::infinity();
-  int rejections = 0;
+  int rejections = 0, non_finite_rejections = 0;
+  // After a non-finite step, the retry checks every pass's outputs, so the diagnostic can name the pass.
+  bool check = settings_.check_passes;
+  std::string first_producer;
+  double first_producer_dt = 0.0;
   for (;;) {
-    failure_->failed = false;
-    failure_->non_finite = false;
+    failure_->clear();
     for (auto& cp : calls_)
-      for (HostContext& h : cp->contexts) h.last_error.clear();
+      for (HostContext& h : cp->contexts) h.last_error.clear(), h.error_count = 0;
+    // A retry sees what the first attempt saw before integration (the previous step's dt included).
+    if (rejections > 0)
+      for (auto& cp : calls_) cp->ctx.dt = last_dt_;
+    checking_ = check;
+    if (checking_) begin_checked_attempt();
     // The timeline: weights and properties at this step's time (per particle after this step's sort).
     if (timeline_dynamic_) evaluate_blend(false);
     run_stage(USPH_STAGE_BEGIN);
@@ -434,6 +496,16 @@ void Simulation::step(double limit) {
     run_stage(USPH_STAGE_FORCES);
     run_stage(USPH_STAGE_CLUSTERS);
     run_stage(USPH_STAGE_SOLVE);
+    if (checking_ && producer_->found && producer_->stage < USPH_STAGE_INTEGRATE && non_finite_rejections > 0) {
+      // Deterministic: the same inputs gave a non-finite value again, and nothing before integration
+      // depends on this step's dt.
+      checking_ = false;
+      std::ostringstream os;
+      os << producer_->who << " (stage " << stage_label(producer_->stage) << ") wrote non-finite values into "
+         << producer_->channel << " (" << producer_->count << " in its range) again on the retry from the same "
+         << "state: the stages before integration do not depend on the step size, so a smaller step cannot help";
+      stop(os.str(), producer_->particle);
+    }
     DtLimit why;
     int32_t culprit;
     double dt = choose_dt(cap, why, culprit);
@@ -445,6 +517,7 @@ void Simulation::step(double limit) {
       dt = limit / std::ceil(limit / dt - 1e-9);
     }
     if (dt < settings_.min_dt) {
+      checking_ = false;
       std::ostringstream os;
       os << "time step " << dt << " s (limited by " << to_string(why) << ") is below min_dt " << settings_.min_dt
          << " s";
@@ -453,9 +526,11 @@ void Simulation::step(double limit) {
     for (auto& cp : calls_) cp->ctx.dt = dt;
     int32_t bad = -1;
     std::string what;
-    const bool ok = !failure_->failed && integrate_and_check(dt, bad, what);
-    if (failure_->failed && what.empty()) what = failure_->message;
+    bool non_finite = failure_->non_finite;
+    const bool ok = !failure_->failed && integrate_and_check(dt, bad, what, non_finite);
+    if (failure_->failed && what.empty()) what = failure_text();
     if (ok) {
+      checking_ = false;
       run_stage(USPH_STAGE_END);
       time_ = dt == limit ? time_ + limit : time_ + dt;
       last_dt_ = dt;
@@ -466,9 +541,29 @@ void Simulation::step(double limit) {
     ++rejected_;
     ++rejections;
     cap = 0.5 * dt;
+    if (non_finite) {
+      if (checking_ && producer_->found) {
+        if (first_producer.empty()) {
+          first_producer = producer_->who;
+          first_producer_dt = dt;
+        } else if (producer_->who == first_producer && dt <= first_producer_dt / 64.0) {
+          checking_ = false;
+          std::ostringstream os;
+          os << producer_->who << " (stage " << stage_label(producer_->stage) << ") still writes non-finite values into "
+             << producer_->channel << " at dt = " << dt << " s, " << first_producer_dt / dt
+             << " times smaller than when it first did: halving the step further will not help";
+          stop(os.str(), producer_->particle);
+        }
+        what += "; first written by " + producer_->who + " into " + producer_->channel;
+      }
+      ++non_finite_rejections;
+      check = true;
+    }
+    checking_ = false;
     if (log_) {
       std::ostringstream os;
-      os << "step at t = " << time_ << " s rejected (" << what << "); retrying with dt = " << cap << " s";
+      os << "step at t = " << time_ << " s rejected (" << what << "); retrying with dt = " << cap << " s"
+         << (non_finite && !settings_.check_passes && non_finite_rejections == 1 ? ", checking every pass's outputs" : "");
       log_(USPH_LOG_WARNING, os.str());
     }
     if (cap < settings_.min_dt) {
@@ -480,6 +575,75 @@ void Simulation::step(double limit) {
   }
   stepping_seconds_ += seconds_since(t0);
   if (observer_) observer_();
+}
+
+// ---- pass checks (check_passes, and the retry after a non-finite step) ------------------------------------------
+
+void Simulation::begin_checked_attempt() {
+  producer_->found = false;
+  producer_->who.clear();
+  producer_->channel.clear();
+  producer_->particle = -1;
+  producer_->count = 0;
+  checked_channels_.clear();
+  const int32_t n = store_.size();
+  for (ChannelId k = 0; k < store_.channel_count(); ++k) {
+    Channel& ch = store_.channel(k);
+    const ChannelSpec& sp = ch.spec();
+    // Real flat channels that passes write: built-ins and behaviors' own (dotted names are the host's blends;
+    // a rest density is NaN by design where no behavior gives one).
+    if (sp.type != ChannelType::real || sp.ragged || k == store_.rest_density || sp.name.find('.') != std::string::npos)
+      continue;
+    const bool recomputed = !sp.persistent || k == store_.density || k == store_.pressure;
+    int64_t stale = 0;
+    for (uint32_t c = 0; c < sp.components; ++c) {
+      double* v = ch.reals(c);
+      for (int32_t i = 0; i < n; ++i)
+        if (!std::isfinite(v[i])) {
+          // Outputs recomputed every step start clean, so what is found later was written in this attempt.
+          if (recomputed) v[i] = 0.0;
+          ++stale;
+        }
+    }
+    // A persistent channel that already holds non-finite values cannot tell who writes new ones: left out.
+    if (recomputed || stale == 0) checked_channels_.push_back(k);
+    else if (log_)
+      log_(USPH_LOG_WARNING, "channel " + sp.name + " holds " + std::to_string(stale) +
+                                 " non-finite values from an earlier step; it is not checked");
+  }
+}
+
+void Simulation::check_outputs(const Call* call, int pass, uint32_t stage, int32_t begin, int32_t end) {
+  if (producer_->found.load(std::memory_order_relaxed)) return;
+  for (ChannelId k : checked_channels_) {
+    const Channel& ch = store_.channel(k);
+    for (uint32_t c = 0; c < ch.spec().components; ++c) {
+      const double* v = ch.reals(c);
+      int64_t count = 0;
+      int32_t first = -1;
+      for (int32_t i = begin; i < end; ++i)
+        if (!std::isfinite(v[i])) {
+          if (first < 0) first = i;
+          ++count;
+        }
+      if (count == 0) continue;
+      std::lock_guard<std::mutex> lock(failure_->mutex);
+      if (producer_->found) return;
+      std::string who = "the host's symplectic Euler update";
+      if (call)
+        who = std::string("behavior '") + call->desc->id + "' (" + call->source + ") " +
+              (pass >= 0 ? std::string("pass '") + call->desc->passes[pass].name + "'" : "stage hook");
+      static const char* axis[3] = {"x", "y", "z"};
+      producer_->who = who;
+      producer_->stage = stage;
+      producer_->channel = ch.spec().name + (ch.spec().components == 3 ? std::string(" ") + axis[c]
+                                             : ch.spec().components > 1 ? "[" + std::to_string(c) + "]" : "");
+      producer_->particle = first;
+      producer_->count = count;
+      producer_->found = true;
+      return;
+    }
+  }
 }
 
 void Simulation::advance_to(double t) {

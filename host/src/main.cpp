@@ -59,6 +59,40 @@ const char* prop_type(uint32_t t) {
   return "?";
 }
 
+const char* channel_type(uint32_t t) {
+  switch (t) {
+    case USPH_CHANNEL_REAL: return "real";
+    case USPH_CHANNEL_INT32: return "int32";
+    case USPH_CHANNEL_PARTICLE_INDEX: return "particle_index";
+  }
+  return "?";
+}
+
+std::vector<std::string> channel_flags(uint32_t f) {
+  std::vector<std::string> out;
+  out.push_back((f & USPH_CHANNEL_PERSISTENT) ? "persistent" : "scratch");
+  if (f & USPH_CHANNEL_RAGGED) out.push_back("ragged");
+  if (f & USPH_CHANNEL_NO_OUTPUT) out.push_back("no_output");
+  return out;
+}
+
+const char* pass_kind(uint32_t k) {
+  return k == USPH_PASS_PAIR ? "pair" : k == USPH_PASS_CLUSTER ? "cluster" : k == USPH_PASS_PARTICLE ? "particle" : "?";
+}
+
+const char* stage_name(uint32_t s) {
+  static const char* names[USPH_STAGE_COUNT] = {"setup", "neighbors", "begin", "density", "state",
+                                                "forces", "clusters", "solve", "integrate", "end"};
+  return s < USPH_STAGE_COUNT ? names[s] : "?";
+}
+
+std::vector<std::string> hook_stages(uint32_t bits) {
+  std::vector<std::string> out;
+  for (uint32_t s = 0; s < USPH_STAGE_COUNT; ++s)
+    if ((bits >> s) & 1u) out.push_back(stage_name(s));
+  return out;
+}
+
 void setup_loader(host::PluginLoader& loader, const std::vector<std::string>& extra) {
   for (const auto& d : host::PluginLoader::default_search_path()) loader.add_search_dir(d);
   for (const auto& d : extra) loader.add_search_dir(d);
@@ -77,6 +111,9 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
     std::cout << "{\"search_path\": [";
     for (size_t i = 0; i < loader.search_path().size(); ++i)
       std::cout << (i ? ", " : "") << "\"" << json_escape(loader.search_path()[i].string()) << "\"";
+    std::cout << "],\n \"builtin_channels\": [";
+    for (size_t i = 0; i < core::builtin_channel_names().size(); ++i)
+      std::cout << (i ? ", " : "") << "\"" << core::builtin_channel_names()[i] << "\"";
     std::cout << "],\n \"plugins\": [\n";
     for (size_t b = 0; b < behaviors.size(); ++b) {
       const auto& d = behaviors[b]->desc;
@@ -96,9 +133,30 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
                   << ", \"per_particle\": " << ((p.flags & USPH_PROP_PER_PARTICLE) ? "true" : "false")
                   << ", \"derived_when_absent\": " << ((p.flags & USPH_PROP_DERIVED) ? "true" : "false");
         if (p.type == USPH_PROP_ENUM) std::cout << ", \"values\": \"" << json_escape(p.enum_values) << "\"";
+        if (p.unit_2d) std::cout << ", \"unit_2d\": \"" << json_escape(p.unit_2d) << "\"";
         std::cout << ", \"doc\": \"" << json_escape(p.doc ? p.doc : "") << "\"}";
       }
-      std::cout << "]}" << (b + 1 < behaviors.size() ? "," : "") << "\n";
+      std::cout << "],\n   \"channels\": [";
+      for (uint32_t k = 0; k < d.channel_count; ++k) {
+        const auto& c = d.channels[k];
+        std::cout << (k ? ",\n    " : "\n    ") << "{\"name\": \"" << json_escape(c.name) << "\", \"type\": \""
+                  << channel_type(c.type) << "\", \"components\": " << c.components << ", \"flags\": [";
+        const auto flags = channel_flags(c.flags);
+        for (size_t f = 0; f < flags.size(); ++f) std::cout << (f ? ", " : "") << "\"" << flags[f] << "\"";
+        std::cout << "], \"unit\": \"" << json_escape(c.unit ? c.unit : "") << "\", \"default\": "
+                  << json_num(c.default_value) << ", \"doc\": \"" << json_escape(c.doc ? c.doc : "") << "\"}";
+      }
+      std::cout << "],\n   \"passes\": [";
+      for (uint32_t k = 0; k < d.pass_count; ++k) {
+        const auto& p = d.passes[k];
+        std::cout << (k ? ", " : "") << "{\"name\": \"" << json_escape(p.name) << "\", \"kind\": \"" << pass_kind(p.kind)
+                  << "\", \"stage\": \"" << stage_name(p.stage) << "\"}";
+      }
+      std::cout << "],\n   \"hooks\": [";
+      const auto hooks = hook_stages(d.stage_hook ? d.hook_stages : 0);
+      for (size_t h = 0; h < hooks.size(); ++h) std::cout << (h ? ", " : "") << "\"" << hooks[h] << "\"";
+      std::cout << "], \"max_dt\": " << (d.max_dt ? "true" : "false") << ", \"instance_state\": "
+                << (d.create ? "true" : "false") << "}" << (b + 1 < behaviors.size() ? "," : "") << "\n";
     }
     std::cout << " ],\n \"errors\": [";
     for (size_t i = 0; i < failures.size(); ++i) std::cout << (i ? ", " : "") << "\"" << json_escape(failures[i]) << "\"";
@@ -106,6 +164,9 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
   } else {
     std::cout << "search path:";
     for (const auto& d : loader.search_path()) std::cout << " " << d.string();
+    std::cout << "\nbuilt-in channels (every behavior reads and writes them through usph_pass_context; a behavior's "
+                 "own channel may not take these names):";
+    for (const auto& n : core::builtin_channel_names()) std::cout << " " << n;
     std::cout << "\n";
     for (const auto* b : behaviors) {
       const auto& d = b->desc;
@@ -123,12 +184,30 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
           std::cout << " of " << p.enum_values;
         else
           std::cout << ", range [" << p.min_value << ", " << p.max_value << "]";
+        if (p.unit_2d) std::cout << ", in 2D " << p.unit_2d;
         std::cout << ((p.flags & USPH_PROP_ANIMATABLE) ? ", animatable" : "") << ": " << (p.doc ? p.doc : "") << "\n";
       }
+      for (uint32_t k = 0; k < d.channel_count; ++k) {
+        const auto& c = d.channels[k];
+        std::cout << "  channel " << c.name << " [" << channel_type(c.type) << " x" << c.components;
+        for (const auto& f : channel_flags(c.flags)) std::cout << ", " << f;
+        std::cout << ", " << (c.unit ? c.unit : "") << "]: " << (c.doc ? c.doc : "") << "\n";
+      }
+      std::cout << "  passes:";
+      for (uint32_t k = 0; k < d.pass_count; ++k)
+        std::cout << (k ? "," : "") << " " << d.passes[k].name << " (" << pass_kind(d.passes[k].kind) << ", "
+                  << stage_name(d.passes[k].stage) << ")";
+      const auto hooks = hook_stages(d.stage_hook ? d.hook_stages : 0);
+      if (!hooks.empty()) {
+        std::cout << "; hooks:";
+        for (const auto& h : hooks) std::cout << " " << h;
+      }
+      if (d.max_dt) std::cout << "; limits the time step";
+      std::cout << "\n";
     }
     for (const auto& f : failures) std::cout << "\nfailed to load: " << f << "\n";
   }
-  return failures.empty() ? 0 : 1;
+  return failures.empty() ? 0 : 2;
 }
 
 host::SceneSpec load_scene(const std::string& file, host::PluginLoader& loader, const std::vector<std::string>& extra) {
@@ -142,6 +221,8 @@ int cmd_check(const std::string& file, const std::vector<std::string>& extra) {
   host::PluginLoader loader;
   host::SceneSpec scene = load_scene(file, loader, extra);
   auto sim = host::build_simulation(scene);
+  // What `run` does before the first stage: merge the channel tables, plan the blend, create the instances.
+  sim->prepare();
   std::cout << file << ": ok: " << scene.dimensions << "D, " << sim->particles().size() << " particles in "
             << scene.sets.size() << " sets, " << scene.behaviors.size() << " behaviors, end " << scene.end << " s\n";
   return 0;
@@ -155,13 +236,14 @@ std::string clock_text(double s) {
 }
 
 int cmd_run(const std::string& file, const std::string& out, int threads, double end_override, bool quiet,
-            const std::vector<std::string>& extra) {
+            bool check_passes, const std::vector<std::string>& extra) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   host::PluginLoader loader;
   host::SceneSpec scene = load_scene(file, loader, extra);
   if (end_override > 0.0) scene.end = end_override;
   if (!out.empty()) scene.output_dir = out;
+  scene.check_passes = check_passes;
   auto sim = host::build_simulation(scene);
   sim->set_log([](int level, const std::string& msg) {
     std::cerr << "usph: " << (level >= USPH_LOG_ERROR ? "error: " : level == USPH_LOG_WARNING ? "warning: " : "") << msg << "\n";
@@ -179,6 +261,9 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
   std::cout << "\n" << sim->describe_plan() << std::flush;
 
   host::FrameWriter writer(scene.output_dir, scene.output_format == "vtk");
+  // A shorter rerun into the same folder must not leave the earlier run's later frames beside the new series.
+  if (const int removed = writer.remove_earlier_run(); removed > 0 && !quiet)
+    std::cout << "usph: removed " << removed << " files of an earlier run from " << writer.dir().string() << "\n";
   writer.write(*sim, 0);
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const int64_t frames = std::max<int64_t>(1, int64_t(std::ceil(scene.end * scene.fps - 1e-9)));
@@ -244,13 +329,16 @@ int main(int argc, char** argv) {
   std::string scene, out;
   int threads = 0;
   double end = 0.0;
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, check_passes = false;
   CLI::App* run = app.add_subcommand("run", "run a scene, writing VTK frames, a .pvd series and stats.csv");
   run->add_option("scene", scene, "scene YAML file")->required();
   run->add_option("--out", out, "output folder (default: the scene's output.dir, else out/<scene name>)");
   run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   run->add_option("--end", end, "override the scene's end time, s")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no per-frame lines or progress");
+  run->add_flag("--check-passes", check_passes,
+                "check every pass's outputs for NaN or infinity on every step (slower), so a blow-up names the pass "
+                "that wrote the first non-finite value; without it only the retry after a non-finite step is checked");
   CLI::App* check = app.add_subcommand("check", "validate a scene without running it");
   check->add_option("scene", scene, "scene YAML file")->required();
   std::string study_file, study_out;
@@ -266,7 +354,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*run) return cmd_run(scene, out, threads, end, quiet, plugin_dirs);
+    if (*run) return cmd_run(scene, out, threads, end, quiet, check_passes, plugin_dirs);
     if (*check) return cmd_check(scene, plugin_dirs);
     if (*plugins) return cmd_plugins(json, plugin_dirs);
     if (*study) {
@@ -279,6 +367,12 @@ int main(int argc, char** argv) {
     }
   } catch (const host::SceneError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const core::PluginError& e) {
+    std::cerr << "usph: error: " << e.what() << "\n";
+    return 2;
+  } catch (const core::SetupError& e) {
+    std::cerr << "usph: error: " << e.what() << "\n";
     return 2;
   } catch (const core::SimulationError& e) {
     std::cerr << "usph: error: " << e.what() << "\n";

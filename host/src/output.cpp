@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
@@ -40,6 +41,18 @@ FrameWriter::FrameWriter(fs::path dir, bool vtk) : dir_(std::move(dir)), vtk_(vt
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create output folder " + dir_.string() + ": " + ec.message());
   stats_ = "time,set,count,min_x,min_y,min_z,max_x,max_y,max_z,kinetic_energy,max_speed,mean_density_error,max_density_error\n";
+}
+
+int FrameWriter::remove_earlier_run() {
+  static const std::regex own(R"(frame_\d{5}\.vtp|particles\.pvd|stats\.csv|\.(frame_\d{5}\.vtp|particles\.pvd|stats\.csv)\.tmp\d+)");
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || !std::regex_match(name, own)) continue;
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 std::string FrameWriter::frame_name(int index) const {

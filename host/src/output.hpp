@@ -17,6 +17,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 class FrameWriter {
  public:
   FrameWriter(std::filesystem::path dir, bool vtk);
+  // Removes what an earlier run left in the folder that this run will not rewrite: files matching the run's own
+  // names only (frame_NNNNN.vtp, particles.pvd, stats.csv and their temporaries); returns how many.
+  int remove_earlier_run();
   // Writes frame `index` at the simulation's current time and appends its stats rows.
   void write(const core::Simulation& sim, int index);
   const std::filesystem::path& dir() const { return dir_; }

@@ -1,5 +1,7 @@
 #include "plugin_loader.hpp"
 
+#include "usph/core/particle_store.hpp"
+
 // Boost 1.74's library_info.hpp uses std::vector and std::string without including them.
 #include <string>
 #include <vector>
@@ -317,17 +319,29 @@ LoadResult PluginLoader::validate_and_register(Library& lib, const usph_library_
       if (!is_snake_case(p.name)) return invalid("property name must be snake_case");
       if (!names.insert(p.name).second) return invalid(std::string("property '") + p.name + "' declared twice");
       if (p.type < USPH_PROP_REAL || p.type > USPH_PROP_VEC3) return invalid(std::string("property '") + p.name + "' has unknown type " + std::to_string(p.type));
-      if (!(p.min_value <= p.max_value)) return invalid(std::string("property '") + p.name + "' has min > max");
+      if (!(p.min_value <= p.max_value)) {
+        std::ostringstream os;
+        os << "property '" << p.name << "' has min " << p.min_value << " > max " << p.max_value;
+        return invalid(os.str());
+      }
       if (p.type == USPH_PROP_ENUM && (!p.enum_values || !*p.enum_values)) return invalid(std::string("enum property '") + p.name + "' lists no values");
       if (!(p.flags & USPH_PROP_DERIVED) && p.type != USPH_PROP_ENUM) {
         const int comps = p.type == USPH_PROP_VEC3 ? 3 : 1;
         for (int c = 0; c < comps; ++c)
-          if (!(p.default_value[c] >= p.min_value && p.default_value[c] <= p.max_value))
-            return invalid(std::string("property '") + p.name + "' default is outside its own range");
+          if (!(p.default_value[c] >= p.min_value && p.default_value[c] <= p.max_value)) {
+            std::ostringstream os;
+            os << "property '" << p.name << "' default " << (comps > 1 ? "component " + std::to_string(c) + " " : "")
+               << p.default_value[c] << " is outside its range [" << p.min_value << ", " << p.max_value << "]";
+            return invalid(os.str());
+          }
       }
     }
     for (const auto& c : lb->channels) {
-      if (!is_identifier(c.name) && !(c.name && std::strchr(c.name, '.'))) return invalid("channel name must be an identifier");
+      if (!is_identifier(c.name)) {
+        if (c.name && std::strchr(c.name, '.')) return invalid("channel " + core::reserved_channel_reason(c.name));
+        return invalid("channel name must be a C identifier");
+      }
+      if (const std::string why = core::reserved_channel_reason(c.name); !why.empty()) return invalid("channel " + why);
       if (c.type < USPH_CHANNEL_REAL || c.type > USPH_CHANNEL_PARTICLE_INDEX) return invalid(std::string("channel '") + c.name + "' has unknown type");
       if (c.components < 1 || c.components > 9) return invalid(std::string("channel '") + c.name + "' needs 1..9 components");
     }

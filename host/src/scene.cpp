@@ -404,6 +404,39 @@ std::array<double, 3> property_value(const Parser& p, const YAML::Node& n, const
 
 }  // namespace
 
+namespace {
+
+std::string channel_shape(const usph_channel_desc& c) {
+  const char* type = c.type == USPH_CHANNEL_REAL ? "real" : c.type == USPH_CHANNEL_INT32 ? "int32" : "particle_index";
+  return std::string(type) + " x" + std::to_string(c.components) + ((c.flags & USPH_CHANNEL_RAGGED) ? " ragged" : "");
+}
+
+// Behaviors share a channel by name; two declarations of one name must agree on type and shape. Checked here, at
+// the scene's lines, so that `usph check` finds what `usph run` would refuse.
+void check_channel_clashes(const Parser& p, const SceneSpec& scene) {
+  for (size_t b = 0; b < scene.behaviors.size(); ++b)
+    for (size_t a = 0; a < b; ++a) {
+      const LoadedBehavior* la = scene.behaviors[a].loaded;
+      const LoadedBehavior* lb = scene.behaviors[b].loaded;
+      if (la == lb) continue;
+      for (const auto& cb : lb->channels)
+        for (const auto& ca : la->channels) {
+          if (std::string(ca.name) != cb.name) continue;
+          const std::string sa = channel_shape(ca), sb = channel_shape(cb);
+          if (sa == sb) continue;
+          const BehaviorSpec& A = scene.behaviors[a];
+          const BehaviorSpec& B = scene.behaviors[b];
+          p.fail(B.node["plugin"], "behavior '" + B.name + "' (plugin " + B.plugin + ") declares channel '" + cb.name +
+                                       "' as " + sb + ", but behavior '" + A.name + "' (plugin " + A.plugin + ", line " +
+                                       std::to_string(A.plugin_pos.line) + ") declares it as " + sa +
+                                       ": behaviors share a channel by name only with the same type and shape; "
+                                       "rename the channel in one of the plugins");
+        }
+    }
+}
+
+}  // namespace
+
 void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
   Parser p{scene.file.string()};
   for (const auto& dir : scene.plugin_paths) loader.add_search_dir(dir);
@@ -448,6 +481,7 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
       }
     }
   }
+  check_channel_clashes(p, scene);
 }
 
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
@@ -499,6 +533,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   s.min_dt = scene.min_dt;
   s.cfl = scene.cfl;
   s.max_speed = scene.max_speed;
+  s.check_passes = scene.check_passes;
   s.period_min = scene.period_min;
   s.period_length = scene.period_length;
   auto sim = std::make_unique<core::Simulation>(s);

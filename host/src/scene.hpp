@@ -87,6 +87,7 @@ struct SceneSpec {
   std::vector<std::filesystem::path> plugin_paths;
   std::vector<BehaviorSpec> behaviors;
   std::vector<SetSpec> sets;
+  bool check_passes = false;  // from `usph run --check-passes`, not from the file
 };
 
 // Reads a YAML file; a missing file or a syntax error is a SceneError naming file:line:column.

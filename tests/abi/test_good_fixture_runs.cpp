@@ -82,7 +82,8 @@ TEST_F(GoodFixture, RaggedParticleIndicesFollowEveryMortonSort) {
   const double* mismatches = channel(sim, "abi_ring_mismatches").reals();
   const double* checks = channel(sim, "abi_ring_checks").reals();
   const double* neighbors = channel(sim, "abi_neighbor_count").reals();
-  const int64_t attempts = sim.steps() + sim.rejected_steps();
+  // Every step's attempts, plus the initial state setup() computes for frame 0.
+  const int64_t attempts = sim.steps() + sim.rejected_steps() + 1;
   double total_mismatches = 0.0, max_neighbors = 0.0;
   for (int32_t i = 0; i < n; ++i) {
     total_mismatches += mismatches[i];

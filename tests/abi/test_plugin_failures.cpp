@@ -58,14 +58,15 @@ TEST(PluginFailure, ThrowingKernelStopsWithBehaviorFilePassAndExceptionText) {
 
 class NanFixture : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(loader.load(file).ok());
-    sim = std::make_unique<Simulation>(SimulationSettings{});
+  void SetUp() override { ASSERT_TRUE(loader.load(file).ok()); }
+  void build(double nan_time, bool persistent, bool in_integrate = false, bool check_passes = false) {
+    SimulationSettings s;
+    s.check_passes = check_passes;
+    sim = std::make_unique<Simulation>(s);
     set = sim->add_set("nan_blob", false);
-  }
-  void build(double nan_time, bool persistent) {
     const int call = sim->add_behavior(&loader.find("abi_nan")->desc, file);
-    sim->use(set, sim->add_instance("poison", call, {{nan_time, 0.0, 0.0}, {persistent ? 1.0 : 0.0, 0.0, 0.0}}));
+    sim->use(set, sim->add_instance("poison", call,
+                                    {{nan_time, 0.0, 0.0}, {persistent ? 1.0 : 0.0, 0.0, 0.0}, {in_integrate ? 1.0 : 0.0, 0.0, 0.0}}));
     sim->add_particles(set, lattice(4, 0.01), {0.01, 0.0, 0.0});
     sim->setup();
   }
@@ -75,15 +76,48 @@ class NanFixture : public ::testing::Test {
   int set = -1;
 };
 
-TEST_F(NanFixture, PersistentNanStopsWhenRetriesFallBelowMinDt) {
+// NaN from a pass before integration on the retry too: the host stops after one rejection, naming the pass,
+// instead of halving dt down to min_dt (19 times).
+TEST_F(NanFixture, PersistentNanBeforeIntegrationStopsAtOnceNamingThePass) {
   build(0.05, true);
   const std::string what = error_of(*sim, 0.2);
   EXPECT_EQ(what.rfind("simulation stopped at t = ", 0), 0u) << what;
-  EXPECT_NE(what.find("fell below min_dt"), std::string::npos) << what;
+  EXPECT_NE(what.find("behavior 'abi_nan' (" + file + ") pass 'poison' (stage forces) wrote non-finite values into "
+                      "acceleration x (64 in its range) again on the retry from the same state: the stages before "
+                      "integration do not depend on the step size, so a smaller step cannot help"),
+            std::string::npos)
+      << what;
   EXPECT_NE(what.find("of set 'nan_blob'"), std::string::npos) << what;
   EXPECT_NE(what.find("active behaviors there: poison (abi_nan)"), std::string::npos) << what;
+  EXPECT_EQ(sim->rejected_steps(), 1);
   EXPECT_GE(sim->time(), 0.05);
   EXPECT_LT(sim->time(), 0.2);
+}
+
+// With check_passes (usph run --check-passes) every attempt is checked: the first attempt names the pass, the
+// retry confirms it, and the run stops after one rejection as well.
+TEST_F(NanFixture, CheckPassesStopsAfterTheRetryConfirmsThePass) {
+  build(0.05, true, false, true);
+  const std::string what = error_of(*sim, 0.2);
+  EXPECT_NE(what.find("pass 'poison' (stage forces) wrote non-finite values into acceleration x"), std::string::npos)
+      << what;
+  EXPECT_EQ(sim->rejected_steps(), 1);
+}
+
+// NaN written after the host's update depends on dt as far as the host knows: the step is halved until dt is
+// 64 times smaller than when that pass first wrote it, then the run stops naming the pass.
+TEST_F(NanFixture, PersistentNanInIntegrateStopsWhenDtIs64TimesSmaller) {
+  build(0.05, true, true);
+  const std::string what = error_of(*sim, 0.2);
+  EXPECT_NE(what.find("behavior 'abi_nan' (" + file + ") pass 'poison_velocity' (stage integrate) still writes "
+                      "non-finite values into velocity x at dt = "),
+            std::string::npos)
+      << what;
+  EXPECT_NE(what.find(" times smaller than when it first did: halving the step further will not help"),
+            std::string::npos)
+      << what;
+  // The unchecked first attempt, the checked one that names the pass, then halvings down to 1/64 of its dt.
+  EXPECT_EQ(sim->rejected_steps(), 8);
 }
 
 TEST_F(NanFixture, OneNanAttemptIsRejectedAndTheRetryRecovers) {

@@ -187,6 +187,24 @@ TEST(PluginLoaderLoads, GoodPluginOnceAndKeepsHostSizedTables) {
   EXPECT_EQ(loader.behaviors().size(), 1u);
 }
 
+// A plugin built against SDK 1.0 (minor 0, property entries without 1.1's unit_2d) loads: the host copies each
+// entry's struct_size bytes at the plugin's stride and zero-fills the rest, ignoring what lies past a 1.0 entry.
+TEST(PluginLoaderLoads, Abi10PluginWithShorterPropertyEntries) {
+  PluginLoader loader;
+  const LoadResult r = loader.load(fixture("abi_fx_abi_1_0.so"));
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto* b = loader.find("abi_v1_0");
+  ASSERT_NE(b, nullptr);
+  ASSERT_EQ(b->properties.size(), 2u);
+  EXPECT_EQ(std::string(b->properties[0].name), "push");
+  EXPECT_EQ(std::string(b->properties[1].name), "unused");
+  for (const auto& p : b->properties) {
+    EXPECT_EQ(p.struct_size, sizeof(usph_property_desc));
+    EXPECT_EQ(p.unit_2d, nullptr);
+  }
+  EXPECT_EQ(b->properties[0].default_value[0], 1.0);
+}
+
 TEST(PluginLoaderScreen, ListsAdvertisedIdsWithoutLoadingTheFile) {
   const std::string f = fixture("abi_fx_screen.so");
   Candidate c;
@@ -218,10 +236,12 @@ TEST(PluginLoaderDiscover, PutsNonPluginsIntoSkippedAndPluginsIntoCandidates) {
   std::vector<std::string> files;
   for (const auto& c : found) files.push_back(c.file.filename().string());
   EXPECT_EQ(files, (std::vector<std::string>{
-                       "abi_fx_abi_major2.so", "abi_fx_dup_a.so", "abi_fx_dup_b.so", "abi_fx_good.so",
-                       "abi_fx_init_failed.so", "abi_fx_nan.so", "abi_fx_newer_minor.so", "abi_fx_null_kernel.so",
-                       "abi_fx_oversized_behavior.so", "abi_fx_oversized_library.so", "abi_fx_real_size4.so",
-                       "abi_fx_screen.so", "abi_fx_throws.so", "abi_fx_unadvertised.so"}));
+                       "abi_fx_abi_1_0.so", "abi_fx_abi_major2.so", "abi_fx_bad_default.so",
+                       "abi_fx_builtin_channel.so", "abi_fx_create_fails.so", "abi_fx_dup_a.so", "abi_fx_dup_b.so",
+                       "abi_fx_good.so", "abi_fx_init_failed.so", "abi_fx_nan.so", "abi_fx_newer_minor.so",
+                       "abi_fx_null_kernel.so", "abi_fx_oversized_behavior.so", "abi_fx_oversized_library.so",
+                       "abi_fx_real_size4.so", "abi_fx_screen.so", "abi_fx_shape_a.so", "abi_fx_shape_b.so",
+                       "abi_fx_throws.so", "abi_fx_unadvertised.so"}));
   // Discovery only screens: nothing is registered.
   EXPECT_TRUE(loader.behaviors().empty());
 }

@@ -3,6 +3,7 @@
 // on the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -88,6 +89,37 @@ TEST(FluidConformance, PartialWeightsConserveMomentum) {
 TEST(FluidConformance, FadingWeightsConserveMomentum) {
   check_momentum("viscosity: 0.01, artificial_viscosity: 0.5, speed_of_sound: 20, hydrostatic_start: false", "",
                  "{use: water, weight: [[0, 1], [0.2, 0.2]]}", "{use: heavy, weight: [[0, 0.4], [0.2, 1]]}");
+}
+
+// Frame 0 is written after setup, which computes the initial state (lists, begin, density and state stages):
+// its densities are those the first step's state pass works with, not the zeros of a fresh store.
+TEST(InitialState, FrameZeroDensityEqualsTheFirstStatePass) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak2d.yaml", 0.05);
+  run->sim->setup();
+  auto by_id = [](const usph::core::Simulation& sim, usph::core::ChannelId k) {
+    const auto& ps = sim.particles();
+    std::map<int64_t, double> out;
+    for (int32_t i = 0; i < ps.size(); ++i) out[ps.ids()[i]] = ps.channel(k).reals()[i];
+    return out;
+  };
+  const auto& ps = run->sim->particles();
+  const auto frame0 = by_id(*run->sim, ps.density);
+  const auto pressure0 = by_id(*run->sim, ps.pressure);
+  // One step: its density and state stages run on the same positions, before it integrates.
+  run->sim->advance_to(1e-5);
+  ASSERT_EQ(run->sim->steps(), 1);
+  EXPECT_EQ(by_id(*run->sim, ps.density), frame0);
+  EXPECT_EQ(by_id(*run->sim, ps.pressure), pressure0);
+  // Summation densities of the column: about rho0 inside (hydrostatically compressed by up to 1 %), less at the
+  // free surface, where the kernel is cut off (about 0.62 rho0 at a top corner).
+  std::vector<double> column;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == 0) column.push_back(frame0.at(ps.ids()[i]));
+  ASSERT_EQ(column.size(), 800u);  // 1 m x 2 m at d = 0.05 m
+  std::sort(column.begin(), column.end());
+  EXPECT_GT(column.front(), 500.0);
+  EXPECT_LT(column.back(), 1010.0);
+  EXPECT_NEAR(column[column.size() / 2], 1000.0, 10.0) << "median";
 }
 
 TEST(FluidConformance, SameResultWithOneAndTwoThreads) {

@@ -142,6 +142,27 @@ TEST_P(RunOutput, FolderHoldsOnlyFramesSeriesAndStats) {
   EXPECT_EQ(top, std::set<std::string>{"out"}) << "usph wrote outside --out";
 }
 
+// A shorter rerun into the same folder leaves only its own frames: the earlier run's later frames go, files that
+// are not the run's own names stay.
+TEST_P(RunOutput, ShorterRerunRemovesTheEarlierRunsLaterFramesOnly) {
+  const FreeFall& s = GetParam();
+  std::ofstream(out_ / "notes.txt") << "mine\n";
+  std::ofstream(out_ / "frame_1.vtp") << "not a name usph writes\n";
+  const CommandResult r = run("cd " + quoted(tmp_.path()) + " && env -u USPH_PLUGIN_PATH '" USPH_EXE "' run " +
+                              quoted(test_dir / s.scene) + " --out " + quoted(out_) + " --threads 1 --end 0.1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("usph: removed " + std::to_string(s.frames + 2) + " files of an earlier run from " +
+                          out_.string() + "\n"),
+            std::string::npos)
+      << r.output;
+  std::set<std::string> expected = {"particles.pvd", "stats.csv", "notes.txt", "frame_1.vtp"};
+  for (int k = 0; k <= 2; ++k) expected.insert(frame_name(k));  // 0.1 s at 20 frames/s
+  std::set<std::string> found;
+  for (const auto& e : fs::directory_iterator(out_)) found.insert(e.path().filename().string());
+  EXPECT_EQ(found, expected);
+  EXPECT_EQ(split(read_file(out_ / "stats.csv"), '\n').size(), 1u + 3u + 1u) << "header, 3 frames, final newline";
+}
+
 TEST_P(RunOutput, SeriesListsEveryFrameInOrderWithItsTime) {
   const FreeFall& s = GetParam();
   const std::string pvd = read_file(out_ / "particles.pvd");

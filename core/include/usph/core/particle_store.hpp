@@ -93,6 +93,13 @@ class Channel {
 
 using ChannelId = int32_t;
 
+// The host's built-in channels, which a behavior reads and writes through usph_pass_context and may not
+// redeclare: position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id.
+const std::vector<std::string>& builtin_channel_names();
+// Why `name` cannot be a behavior's own channel ("" when it can): a built-in, or a dotted name the host makes
+// for blended weights and properties (weight.fluid, fluid.viscosity).
+std::string reserved_channel_reason(const std::string& name);
+
 class ParticleStore {
  public:
   ParticleStore();

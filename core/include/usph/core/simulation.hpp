@@ -36,13 +36,31 @@ struct SimulationSettings {
   double min_dt = 1e-9;  // s: the floor below which a run stops
   double cfl = 0.25;     // Courant factor for the advective, acoustic and force limits
   double max_speed = 0.0;  // m/s; > 0: a faster particle marks the step as blown up (rolled back, retried)
+  // Check every pass's outputs for non-finite values (built-ins and behaviors' real channels) on every attempt,
+  // not only on the retry after a non-finite step; the diagnostic then names the pass that wrote one first.
+  bool check_passes = false;
   std::array<double, 3> period_min{};
   std::array<double, 3> period_length{};  // > 0: periodic axis
 };
 
+// The run cannot go on: a blow-up diagnostic (exit code 3 of `usph run`), or a PluginError.
 class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A plugin failed (a status or exception from a kernel, hook or create(), a descriptor the host cannot use):
+// exit code 2, like a scene error, since the fix is in the plugin or the scene, not in the step size.
+class PluginError : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
+// The scene asks for what the simulation cannot give (a track driver that is not a channel, a periodic axis
+// shorter than three support radii): exit code 2 as well.
+class SetupError : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
 };
 
 struct ParticleSet {
@@ -94,8 +112,14 @@ class Simulation {
   // Called after every accepted step (progress display).
   void set_step_observer(std::function<void()> observer) { observer_ = std::move(observer); }
 
-  // Allocates channels, creates instances, evaluates weights and properties, orders particles by global id and
-  // runs the setup stage with every set's neighbor lists. Throws SimulationError on plugin failure.
+  // Merges every behavior's channel table into the store, plans and evaluates the blend and creates the
+  // instances: everything setup() checks before it touches the particles (`usph check` stops here). Throws
+  // PluginError on a channel clash or a failed create(). Called by setup() when not called before.
+  void prepare();
+
+  // prepare(), then orders particles canonically, runs the setup stage with every set's neighbor lists, and
+  // computes the initial state (neighbor lists, then the begin, density and state stages) so that frame 0 shows
+  // densities and state channels. Throws PluginError on plugin failure.
   void setup();
 
   // Steps until time() == t exactly (the last step lands on t).
@@ -140,13 +164,14 @@ class Simulation {
   void blend_per_particle(Call& c);
   void refresh_views();
   void build_clusters();
+  void compute_initial_state();
   void sort_and_build(bool setup);
   void run_stage(uint32_t stage);
   void run_pass_all(Call& call, uint32_t pass);
-  void fail_plugin(const Call& call, const char* pass, uint32_t stage, usph_status status);
+  void fail_plugin(const Call& call, int pass, const char* name, uint32_t stage, usph_status status);
   void step(double limit);
   double choose_dt(double cap, DtLimit& why, int32_t& culprit);
-  bool integrate_and_check(double dt, int32_t& bad, std::string& what);
+  bool integrate_and_check(double dt, int32_t& bad, std::string& what, bool& non_finite);
   [[noreturn]] void stop(const std::string& reason, int32_t particle);
 
   SimulationSettings settings_;
@@ -163,6 +188,7 @@ class Simulation {
   bool needs_neighbors_ = false;
   bool timeline_dynamic_ = false;       // some weight or property is keyframed: re-evaluate every step
   bool mass_follows_rest_density_ = false;
+  bool prepared_ = false;
   bool setup_done_ = false;
   double time_ = 0.0;
   int64_t steps_ = 0;
@@ -178,6 +204,14 @@ class Simulation {
   // First plugin failure inside a parallel stage (under a mutex).
   struct Failure;
   std::unique_ptr<Failure> failure_;
+  struct Producer;
+  std::unique_ptr<Producer> producer_;
+  bool checking_ = false;  // this attempt checks pass outputs
+  std::vector<ChannelId> checked_channels_;
+  std::string failure_text() const;
+  void flush_reports(const char* where);
+  void begin_checked_attempt();
+  void check_outputs(const Call* call, int pass, uint32_t stage, int32_t begin, int32_t end);
 };
 
 }  // namespace usph::core
