@@ -368,15 +368,11 @@ int main(int argc, char** argv) {
   } catch (const host::SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;
-  } catch (const core::PluginError& e) {
-    std::cerr << "usph: error: " << e.what() << "\n";
-    return 2;
-  } catch (const core::SetupError& e) {
-    std::cerr << "usph: error: " << e.what() << "\n";
-    return 2;
   } catch (const core::SimulationError& e) {
     std::cerr << "usph: error: " << e.what() << "\n";
-    return 3;
+    // A plugin failure or an impossible setup is fixed in the plugin or the scene (2); a stopped run is 3.
+    const bool setup = dynamic_cast<const core::PluginError*>(&e) || dynamic_cast<const core::SetupError*>(&e);
+    return setup ? 2 : 3;
   } catch (const std::exception& e) {
     std::cerr << "usph: error: " << e.what() << "\n";
     return 1;

@@ -1,9 +1,6 @@
 // What a plugin author sees from the `usph` command when a plugin is wrong: the exact message and exit code 2 for
 // every plugin or descriptor failure (3 stays the code of a stopped simulation), `check` finding what `run` would
 // refuse, one line for an error every chunk reports, and `plugins` listing channels and passes.
-#include <sys/wait.h>
-
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,25 +8,16 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
+using test_support::CommandResult;
 
 CommandResult run_in(const fs::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && env -u USPH_PLUGIN_PATH '" USPH_EXE "' " + args + " 2>&1";
-  CommandResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) r.output.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  if (st != -1 && WIFEXITED(st)) r.status = WEXITSTATUS(st);
-  return r;
+  return test_support::run_command("cd '" + dir.string() + "' && env -u USPH_PLUGIN_PATH '" USPH_EXE "' " + args);
 }
 
 size_t count_of(const std::string& haystack, const std::string& needle) {
@@ -39,6 +27,15 @@ size_t count_of(const std::string& haystack, const std::string& needle) {
 }
 
 const std::string fixtures = USPH_FIXTURE_DIR;
+
+// `usph check` must find what `usph run` finds: both exit 2 with exactly `expected`.
+void expect_check_and_run_refuse(const fs::path& dir, const std::string& expected) {
+  for (const char* cmd : {"check scene.yaml", "run scene.yaml --quiet"}) {
+    const CommandResult r = run_in(dir, cmd);
+    EXPECT_EQ(r.status, 2) << cmd;
+    EXPECT_EQ(r.output, expected) << cmd;
+  }
+}
 
 // A 2D scene in a fresh folder whose behaviors are `behaviors` (YAML lines under "behaviors:") and whose one set
 // of nx x 4 particles uses `uses`; the fixture folder is on its plugin path.
@@ -66,11 +63,7 @@ TEST(PluginCli, ChannelNamedLikeABuiltinIsRefusedWithExitCode2) {
       "host (position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id), which "
       "a behavior reads and writes through usph_pass_context; give the behavior's own channel a name of its own "
       "(prefix it with the behavior id)\n";
-  for (const char* cmd : {"check scene.yaml", "run scene.yaml --quiet"}) {
-    const CommandResult r = run_in(dir, cmd);
-    EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_EQ(r.output, expected) << cmd;
-  }
+  expect_check_and_run_refuse(dir, expected);
 }
 
 TEST(PluginCli, CheckFindsAChannelDeclaredWithTwoShapesNamingBothBehaviorsAndLines) {
@@ -79,22 +72,14 @@ TEST(PluginCli, CheckFindsAChannelDeclaredWithTwoShapesNamingBothBehaviorsAndLin
       "scene.yaml:9:15: error: behavior 'b' (plugin abi_shape_b) declares channel 'abi_shared' as real x3, but "
       "behavior 'a' (plugin abi_shape_a, line 8) declares it as real x1: behaviors share a channel by name only "
       "with the same type and shape; rename the channel in one of the plugins\n";
-  for (const char* cmd : {"check scene.yaml", "run scene.yaml --quiet"}) {
-    const CommandResult r = run_in(dir, cmd);
-    EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_EQ(r.output, expected) << cmd;
-  }
+  expect_check_and_run_refuse(dir, expected);
 }
 
 TEST(PluginCli, CheckCallsCreateAsRunDoes) {
   const fs::path dir = scene("create", "  bad: {plugin: abi_create_fails}\n", "bad");
   const std::string expected = "usph: error: behavior 'abi_create_fails' (" + fixtures +
                                "/abi_fx_create_fails.so) could not create its instance 'bad' (status 2)\n";
-  for (const char* cmd : {"check scene.yaml", "run scene.yaml --quiet"}) {
-    const CommandResult r = run_in(dir, cmd);
-    EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_EQ(r.output, expected) << cmd;
-  }
+  expect_check_and_run_refuse(dir, expected);
 }
 
 TEST(PluginCli, DefaultOutsideItsRangeQuotesValueAndRange) {

@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -26,21 +28,8 @@ const fs::path test_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "output";
 // Debian's interpreter with python3-vtk9; the `python3` on PATH may be a pyenv without vtk.
 const char* const system_python = "/usr/bin/python3";
 
-struct CommandResult {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult run(const std::string& cmd) {
-  CommandResult r;
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) r.output.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  if (st != -1 && WIFEXITED(st)) r.status = WEXITSTATUS(st);
-  return r;
-}
+using test_support::CommandResult;
+CommandResult run(const std::string& cmd) { return test_support::run_command(cmd); }
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 

@@ -15,29 +15,20 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path scenes_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "scenes";
 
-struct CommandResult {
-  int status = -1;  // exit status, or -1 if the command did not exit normally
-  std::string output;  // stdout and stderr together
-};
+using test_support::CommandResult;
 
 // Runs `usph ARGS` from `dir` (so the scene path it prints is the relative one we pass) with no
 // USPH_PLUGIN_PATH, so the plugin search path is the build tree's plugin folder alone.
 CommandResult run_usph(const fs::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && env -u USPH_PLUGIN_PATH '" USPH_EXE "' " + args + " 2>&1";
-  CommandResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) r.output.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  if (st != -1 && WIFEXITED(st)) r.status = WEXITSTATUS(st);
-  return r;
+  return test_support::run_command("cd '" + dir.string() + "' && env -u USPH_PLUGIN_PATH '" USPH_EXE "' " + args);
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
