@@ -58,7 +58,8 @@ struct Simulation::Call {
 struct Simulation::Failure {
   std::mutex mutex;
   bool failed = false;
-  bool non_finite = false;
+  bool non_finite = false;  // USPH_NON_FINITE: retried, with pass checks
+  bool retryable = false;   // USPH_NON_FINITE or USPH_UNSTABLE: the step is rolled back and retried
   int call = -1;
   int pass = -1;  // -1: a hook or max_dt
   std::string pass_name;
@@ -68,7 +69,7 @@ struct Simulation::Failure {
   int64_t failed_calls = 0;
   int64_t total_calls = 1;  // chunks the stage ran the pass on
   void clear() {
-    failed = non_finite = false;
+    failed = non_finite = retryable = false;
     call = pass = -1;
     failed_calls = 0;
     total_calls = 1;

@@ -264,6 +264,18 @@ double Simulation::mean_neighbors() const {
   return listed ? double(grid_->pair_count()) / double(listed) : 0.0;
 }
 
+std::string Simulation::behavior_summaries() const {
+  std::string out;
+  for (const auto& c : calls_) {
+    if (!c->created || !c->desc->summary) continue;
+    char buf[512] = {0};
+    if (c->desc->summary(c->instance, buf, sizeof buf) != USPH_OK) continue;
+    buf[sizeof buf - 1] = 0;
+    if (buf[0]) out += std::string(out.empty() ? "" : "; ") + c->desc->id + ": " + buf;
+  }
+  return out;
+}
+
 int Simulation::pair_passes_per_step() const {
   int n = 0;
   for (auto& c : calls_)
@@ -302,7 +314,8 @@ std::string Simulation::describe_plan() const {
         for (uint32_t p = 0; p < c->desc->pass_count; ++p)
           if (c->desc->passes[p].stage == st)
             line += std::string(line.empty() ? "" : ", ") + c->desc->id + "." + c->desc->passes[p].name + " (" +
-                    pass_kind_name(c->desc->passes[p].kind) + ")";
+                    pass_kind_name(c->desc->passes[p].kind) +
+                    ((c->desc->passes[p].flags & USPH_PASS_ON_DEMAND) ? ", on demand" : "") + ")";
       }
       if (st == USPH_STAGE_INTEGRATE) line = "host symplectic Euler" + std::string(line.empty() ? "" : ", ") + line;
     }

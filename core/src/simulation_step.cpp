@@ -39,6 +39,7 @@ const char* status_name(usph_status s) {
     case USPH_NON_FINITE: return "non-finite";
     case USPH_EXCEPTION: return "exception";
     case USPH_UNSUPPORTED: return "unsupported";
+    case USPH_UNSTABLE: return "unstable";
   }
   return "unknown status";
 }
@@ -171,6 +172,7 @@ void Simulation::fail_plugin(const Call& c, int pass, const char* name, uint32_t
   }
   failure_->failed = true;
   failure_->non_finite = status == USPH_NON_FINITE;
+  failure_->retryable = status == USPH_NON_FINITE || status == USPH_UNSTABLE;
   failure_->call = index;
   failure_->pass = pass;
   failure_->pass_name = name;
@@ -263,9 +265,11 @@ void Simulation::run_stage(uint32_t stage) {
       if (checking_) check_outputs(&c, -1, stage, 0, store_.size());
       if (failure_->failed) break;
     }
-    for (uint32_t p = 0; p < c.desc->pass_count; ++p)
-      if (c.desc->passes[p].stage == stage && c.desc->passes[p].kind != USPH_PASS_CLUSTER && n_items < 64)
+    for (uint32_t p = 0; p < c.desc->pass_count; ++p) {
+      const usph_pass_desc& pd = c.desc->passes[p];
+      if (pd.stage == stage && pd.kind != USPH_PASS_CLUSTER && !(pd.flags & USPH_PASS_ON_DEMAND) && n_items < 64)
         items[n_items++] = Item{&c, p};
+    }
   }
   // Per chunk, every active behavior's kernel for this stage in turn, while the chunk is in cache.
   if (n_items > 0 && !failure_->failed) {
@@ -292,13 +296,15 @@ void Simulation::run_stage(uint32_t stage) {
   for (auto& cp : calls_) {
     if (!cp->active || failure_->failed) continue;
     for (uint32_t p = 0; p < cp->desc->pass_count; ++p)
-      if (cp->desc->passes[p].stage == stage && cp->desc->passes[p].kind == USPH_PASS_CLUSTER) run_pass_all(*cp, p);
+      if (cp->desc->passes[p].stage == stage && cp->desc->passes[p].kind == USPH_PASS_CLUSTER &&
+          !(cp->desc->passes[p].flags & USPH_PASS_ON_DEMAND))
+        run_pass_all(*cp, p);
   }
   if (stage == USPH_STAGE_SETUP)
     for (size_t k = 0; k < calls_.size(); ++k) calls_[k]->active = restore[k] != 0;
   stage_seconds_[stage] += seconds_since(t0);
   flush_reports((std::string("stage ") + stage_label(stage)).c_str());
-  if (failure_->failed && !failure_->non_finite) throw PluginError(failure_text());
+  if (failure_->failed && !failure_->retryable) throw PluginError(failure_text());
 }
 
 double Simulation::choose_dt(double cap, DtLimit& why, int32_t& culprit) {

@@ -150,7 +150,8 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
       for (uint32_t k = 0; k < d.pass_count; ++k) {
         const auto& p = d.passes[k];
         std::cout << (k ? ", " : "") << "{\"name\": \"" << json_escape(p.name) << "\", \"kind\": \"" << pass_kind(p.kind)
-                  << "\", \"stage\": \"" << stage_name(p.stage) << "\"}";
+                  << "\", \"stage\": \"" << stage_name(p.stage) << "\""
+                  << ((p.flags & USPH_PASS_ON_DEMAND) ? ", \"on_demand\": true" : "") << "}";
       }
       std::cout << "],\n   \"hooks\": [";
       const auto hooks = hook_stages(d.stage_hook ? d.hook_stages : 0);
@@ -196,7 +197,8 @@ int cmd_plugins(bool json, const std::vector<std::string>& extra) {
       std::cout << "  passes:";
       for (uint32_t k = 0; k < d.pass_count; ++k)
         std::cout << (k ? "," : "") << " " << d.passes[k].name << " (" << pass_kind(d.passes[k].kind) << ", "
-                  << stage_name(d.passes[k].stage) << ")";
+                  << stage_name(d.passes[k].stage) << ((d.passes[k].flags & USPH_PASS_ON_DEMAND) ? ", on demand" : "")
+                  << ")";
       const auto hooks = hook_stages(d.stage_hook ? d.hook_stages : 0);
       if (!hooks.empty()) {
         std::cout << "; hooks:";
@@ -312,9 +314,11 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
     std::printf("; mean neighbors %.1f\n", sim->mean_neighbors());
   }
   const double wall = elapsed();
-  std::printf("usph: done: %d particles, %lld steps, %.6g s simulated, wall %.3f s, %.4f ms/step (stepping only); output %s\n",
+  const std::string extra_stats = sim->behavior_summaries();
+  std::printf("usph: done: %d particles, %lld steps, %.6g s simulated, wall %.3f s, %.4f ms/step (stepping only)%s%s; output %s\n",
               sim->particles().size(), (long long)sim->steps(), sim->time(), wall,
-              sim->steps() ? 1e3 * sim->stepping_seconds() / double(sim->steps()) : 0.0, writer.main_output().string().c_str());
+              sim->steps() ? 1e3 * sim->stepping_seconds() / double(sim->steps()) : 0.0, extra_stats.empty() ? "" : "; ",
+              extra_stats.c_str(), writer.main_output().string().c_str());
   return 0;
 }
 

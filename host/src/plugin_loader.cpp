@@ -352,6 +352,7 @@ LoadResult PluginLoader::validate_and_register(Library& lib, const usph_library_
       if (!p.kernel) return invalid("pass '" + pn + "' has no kernel");
       if (p.kind < USPH_PASS_PARTICLE || p.kind > USPH_PASS_CLUSTER) return invalid("pass '" + pn + "' has unknown kind " + std::to_string(p.kind));
       if (p.stage >= USPH_STAGE_COUNT || p.stage == USPH_STAGE_NEIGHBORS) return invalid("pass '" + pn + "' names stage " + std::to_string(p.stage) + ", which takes no behavior passes");
+      if (p.flags & ~USPH_PASS_ON_DEMAND) return invalid("pass '" + pn + "' has unknown flags " + std::to_string(p.flags) + " (ABI " + host_version() + " knows USPH_PASS_ON_DEMAND = 1)");
     }
     if (d.hook_stages && !d.stage_hook) return invalid("hook_stages is set but stage_hook is NULL");
     if ((d.create == nullptr) != (d.destroy == nullptr)) return invalid("create and destroy must both be set or both NULL");

@@ -363,7 +363,9 @@ std::array<double, 3> property_value(const Parser& p, const YAML::Node& n, const
   const std::string key = pd.name;
   std::array<double, 3> v{};
   std::ostringstream range;
-  range << "a value in [" << pd.min_value << ", " << pd.max_value << "]" << (pd.unit && *pd.unit ? std::string(" ") + pd.unit : "");
+  // A dimensionless unit ("1") is not appended: "[0, 1] 1" reads as a typo.
+  const bool has_unit = pd.unit && *pd.unit && std::string(pd.unit) != "1";
+  range << "a value in [" << pd.min_value << ", " << pd.max_value << "]" << (has_unit ? std::string(" ") + pd.unit : "");
   auto check = [&](const YAML::Node& e, double x) {
     if (x < pd.min_value || x > pd.max_value)
       p.fail(e, "'" + key + "' = " + e.Scalar() + " of behavior '" + behavior + "' is out of range: expected " + range.str());
@@ -435,6 +437,31 @@ void check_channel_clashes(const Parser& p, const SceneSpec& scene) {
     }
 }
 
+// Instances of one plugin are blended into one call with weight-averaged properties; an enum cannot be averaged,
+// so every instance of a plugin must give its enum properties the same value.
+void check_enum_agreement(const Parser& p, const SceneSpec& scene) {
+  for (size_t b = 0; b < scene.behaviors.size(); ++b)
+    for (size_t a = 0; a < b; ++a) {
+      const BehaviorSpec& A = scene.behaviors[a];
+      const BehaviorSpec& B = scene.behaviors[b];
+      if (A.loaded != B.loaded) continue;
+      const usph_behavior_desc& d = B.loaded->desc;
+      for (uint32_t k = 0; k < d.property_count; ++k) {
+        const usph_property_desc& pd = d.properties[k];
+        if (pd.type != USPH_PROP_ENUM || A.values[k][0] == B.values[k][0]) continue;
+        std::vector<std::string> options;
+        std::stringstream ss(pd.enum_values);
+        for (std::string o; std::getline(ss, o, '|');) options.push_back(o);
+        auto name = [&](double v) { return size_t(v) < options.size() ? options[size_t(v)] : std::to_string(v); };
+        const YAML::Node at = B.node[pd.name] ? B.node[pd.name] : B.node["plugin"];
+        p.fail(at, "behavior '" + B.name + "' has " + pd.name + " = " + name(B.values[k][0]) + ", but behavior '" +
+                       A.name + "' (line " + std::to_string(A.plugin_pos.line) + ") of the same plugin has " +
+                       name(A.values[k][0]) + ": instances of one plugin are blended into one call, and an enum "
+                       "property cannot be averaged; give both the same " + pd.name);
+      }
+    }
+}
+
 }  // namespace
 
 void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
@@ -482,6 +509,7 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
     }
   }
   check_channel_clashes(p, scene);
+  check_enum_agreement(p, scene);
 }
 
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {

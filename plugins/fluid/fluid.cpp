@@ -1,10 +1,13 @@
 // fluid: weakly compressible SPH (WCSPH) after Becker & Teschner 2007, with boundary particles after Akinci et al.
 // 2012 and the number-density formulation of Solenthaler & Pajarola 2008 (so fluids of different rest density
-// share a tank). See README.md for the equations, parameters and failure modes. This file holds the descriptor,
-// the stage hooks and the step limit; wcsph.cpp the passes, boundary.cpp the Akinci volumes,
-// hydrostatic_start.cpp the setup of a fluid at rest.
+// share a tank), or divergence-free SPH after Bender & Koschier 2015/2017 (pressure_solver: dfsph). See README.md
+// for the equations, parameters and failure modes. This file holds the descriptor, the stage hooks and the step
+// limit; wcsph.cpp the WCSPH passes and the viscous forces both solvers share, dfsph.cpp the DFSPH solves,
+// boundary.cpp the Akinci volumes, hydrostatic_start.cpp the setup of a fluid at rest.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <new>
 
 #include "fluid.hpp"
@@ -12,15 +15,50 @@
 namespace usph_fluid {
 namespace {
 
+// The solver is one per scene: blended instances could not average an enum.
+usph_status choose_solver(const usph_pass_context& c) {
+  if (!usph::sdk::uniform(c, pressure_solver)) {
+    usph::sdk::report(c, USPH_LOG_ERROR,
+                      "pressure_solver differs between the fluid instances of this scene; give every fluid the same "
+                      "pressure_solver (wcsph or dfsph)");
+    return USPH_INVALID_ARGUMENT;
+  }
+  instance(c).dfsph = usph::sdk::get(c, pressure_solver, 0) == 1.0;
+  return USPH_OK;
+}
+
 usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
   Instance& in = instance(c);
-  if (stage == USPH_STAGE_SETUP) {
-    derive_sound_speed(c);
-    hydrostatic_start(c);
-    return USPH_OK;
+  switch (stage) {
+    case USPH_STAGE_SETUP:
+      if (const usph_status st = choose_solver(c); st != USPH_OK) return st;
+      // An incompressible fluid starts at rest density: no speed of sound, no initial compression.
+      if (!in.dfsph) {
+        derive_sound_speed(c);
+        hydrostatic_start(c);
+      }
+      return USPH_OK;
+    case USPH_STAGE_BEGIN:
+      in.packed.resize(size_t(c.particle_count));
+      in.state.resize(size_t(c.particle_count));
+      if (in.dfsph) in.solver.resize(size_t(c.particle_count));
+      return USPH_OK;
+    case USPH_STAGE_STATE: return in.dfsph ? dfsph_divergence_solve(c) : USPH_OK;
+    case USPH_STAGE_INTEGRATE: return in.dfsph ? dfsph_density_solve(c) : USPH_OK;
   }
-  in.packed.resize(size_t(c.particle_count));
-  in.state.resize(size_t(c.particle_count));
+  return USPH_OK;
+}
+
+// The DFSPH iteration counts for the run's summary line.
+usph_status summary(void* p, char* buf, uint32_t size) {
+  const Instance& in = *static_cast<const Instance*>(p);
+  if (!in.dfsph || size == 0) return USPH_OK;
+  const Dfsph& s = in.solver;
+  auto mean = [](int64_t sum, int64_t n) { return n ? double(sum) / double(n) : 0.0; };
+  std::snprintf(buf, size,
+                "dfsph iterations per step: constant density mean %.2f (max %d), divergence-free mean %.2f (max %d)",
+                mean(s.density_iterations, s.density_solves), s.max_density_iterations,
+                mean(s.divergence_iterations, s.divergence_solves), s.max_divergence_iterations);
   return USPH_OK;
 }
 
@@ -37,7 +75,8 @@ double max_dt(const usph_pass_context& c) {
     numax = std::max(numax, std::max(usph::sdk::get(c, viscosity, i),
                                      usph::sdk::get(c, boundary_viscosity, i)));
   }
-  double dt = c.courant * h / (cmax + std::sqrt(vmax2));
+  // DFSPH has no acoustic limit: the host's CFL bound on the velocity limits its step.
+  double dt = instance(c).dfsph ? std::numeric_limits<double>::infinity() : c.courant * h / (cmax + std::sqrt(vmax2));
   if (numax > 0.0) dt = std::min(dt, 0.125 * h * h / numax);
   return dt;
 }
@@ -52,30 +91,24 @@ usph_status create(const usph_instance_info*, void** out) {
 }
 void destroy(void* p) { delete static_cast<Instance*>(p); }
 
-constexpr usph_pass_desc passes[] = {
-    usph::sdk::pass("boundary_volume", USPH_PASS_PAIR, USPH_STAGE_SETUP, &usph::sdk::kernel<&boundary_volume>),
-    usph::sdk::pass("pack", USPH_PASS_PARTICLE, USPH_STAGE_BEGIN, &usph::sdk::kernel<&pack>),
-    usph::sdk::pass("density", USPH_PASS_PAIR, USPH_STAGE_DENSITY, &usph::sdk::kernel<&density>),
-    usph::sdk::pass("equation_of_state", USPH_PASS_PARTICLE, USPH_STAGE_STATE, &usph::sdk::kernel<&equation_of_state>),
-    usph::sdk::pass("pressure_viscosity", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&forces>),
-    usph::sdk::pass("xsph", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE, &usph::sdk::kernel<&apply_xsph>),
-};
-
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
       "fluid", "1.1.0",
-      "Weakly compressible SPH (Becker & Teschner 2007): density by summation in number-density form "
+      "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
+      "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "
       "al. 1997 laminar viscosity, optional XSPH (Monaghan 1989); boundary particles after Akinci et al. 2012. "
       "Fluid pair terms carry the pair weight min(w_i, w_j), boundary terms w_i. "
       "Fails when c is too low for the flow (density error (v/c)^2 grows), and at very low viscosity without XSPH "
       "(particle noise).",
       properties, channels, passes);
-  d.hook_stages = (1u << USPH_STAGE_SETUP) | (1u << USPH_STAGE_BEGIN);
+  d.hook_stages = (1u << USPH_STAGE_SETUP) | (1u << USPH_STAGE_BEGIN) | (1u << USPH_STAGE_STATE) |
+                  (1u << USPH_STAGE_INTEGRATE);
   d.stage_hook = &usph::sdk::hook<&on_stage>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   d.create = &create;
   d.destroy = &destroy;
+  d.summary = &summary;
   return d;
 }
 

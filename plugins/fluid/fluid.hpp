@@ -36,8 +36,22 @@ inline constexpr usph_property_desc properties[] = {
                              "m/s^2", 9.81, 0.0, 1.0e4),
     usph::sdk::bool_property("hydrostatic_start",
                              "start each fluid set compressed to hydrostatic equilibrium along y (no initial "
-                             "acoustic collapse)",
+                             "acoustic collapse; WCSPH only)",
                              true),
+    usph::sdk::enum_property("pressure_solver",
+                             "wcsph: weakly compressible, Tait equation of state (Becker & Teschner 2007); dfsph: "
+                             "divergence-free SPH (Bender & Koschier 2017), incompressible to density_tolerance; "
+                             "the same for every fluid instance of a scene",
+                             "wcsph|dfsph", 0),
+    usph::sdk::real_property("density_tolerance",
+                             "DFSPH: the constant-density solve stops when the mean density error is below this "
+                             "fraction of rho0",
+                             "1", 5.0e-4, 1.0e-9, 0.1),
+    usph::sdk::real_property("divergence_tolerance",
+                             "DFSPH: the divergence-free solve stops when the mean density change rate times dt is "
+                             "below this fraction of rho0 (SPlisHSPlasH's 0.1 %)",
+                             "1", 1.0e-3, 1.0e-9, 1.0),
+    usph::sdk::int_property("max_iterations", "DFSPH: most iterations of each solve per step", 100.0, 1.0, 1.0e4),
 };
 
 inline constexpr auto rest_density = usph::sdk::scalar_handle(properties, "rest_density");
@@ -49,6 +63,10 @@ inline constexpr auto tait_gamma = usph::sdk::scalar_handle(properties, "gamma")
 inline constexpr auto artificial_viscosity = usph::sdk::scalar_handle(properties, "artificial_viscosity");
 inline constexpr auto reference_gravity = usph::sdk::scalar_handle(properties, "reference_gravity");
 inline constexpr auto hydrostatic = usph::sdk::scalar_handle(properties, "hydrostatic_start");
+inline constexpr auto pressure_solver = usph::sdk::scalar_handle(properties, "pressure_solver");
+inline constexpr auto density_tolerance = usph::sdk::scalar_handle(properties, "density_tolerance");
+inline constexpr auto divergence_tolerance = usph::sdk::scalar_handle(properties, "divergence_tolerance");
+inline constexpr auto max_iterations = usph::sdk::scalar_handle(properties, "max_iterations");
 
 inline constexpr usph_channel_desc channels[] = {
     usph::sdk::channel("fluid_volume",
@@ -57,10 +75,15 @@ inline constexpr usph_channel_desc channels[] = {
                        "m^3", USPH_CHANNEL_REAL, 1, USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("fluid_xsph_dv", "XSPH velocity correction of the step", "m/s", USPH_CHANNEL_REAL, 3,
                        USPH_CHANNEL_NO_OUTPUT),
+    usph::sdk::channel("fluid_kappa",
+                       "DFSPH warm start: the last step's kappa of the constant-density solve times dt^2 (component "
+                       "0) and of the divergence-free solve times dt (component 1)",
+                       "m^2", USPH_CHANNEL_REAL, 2, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT),
 };
 
 inline constexpr auto volume = usph::sdk::channel_handle<usph_real>(channels, "fluid_volume");
 inline constexpr auto xsph_dv = usph::sdk::channel_handle<usph_real>(channels, "fluid_xsph_dv");
+inline constexpr auto kappa = usph::sdk::channel_handle<usph_real>(channels, "fluid_kappa");
 
 // Per-neighbor data gathered in the pair loops, packed so one neighbor is one or two cache lines.
 struct Packed {
@@ -78,10 +101,29 @@ struct PackedState {
   double weight;       // w_j of the fluid (0 for boundaries)
 };
 
+// DFSPH's per-step arrays (allocated only when it runs) and its statistics.
+struct Dfsph {
+  enum Mode { divergence = 0, density = 1 } mode = density;
+  std::vector<double> factor;     // alpha_i (Bender & Koschier 2017, eq. 11), in the SDK's volume form
+  std::vector<double> source;     // divergence: max(D rho/Dt / rho0, 0); density: rho*/rho0 after the forces
+  std::vector<double> kappa;      // the current solve's kappa (m^2/s^2)
+  std::vector<double> accel[3];   // pressure acceleration from kappa
+  std::vector<double> error;      // per particle: the residual |min(s - A kappa, 0)| of the last iteration
+  std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
+  double dt = 0.0;                // the step the current solve works with
+  bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
+  int64_t density_solves = 0, divergence_solves = 0, density_iterations = 0, divergence_iterations = 0;
+  int max_density_iterations = 0, max_divergence_iterations = 0;
+  bool warned_density = false, warned_divergence = false;
+  void resize(size_t n);
+};
+
 struct Instance {
   double derived_c = 0.0;
+  bool dfsph = false;  // pressure_solver: dfsph
   std::vector<Packed> packed;
   std::vector<PackedState> state;
+  Dfsph solver;
 };
 
 inline Instance& instance(const usph_pass_context& c) { return *static_cast<Instance*>(c.instance); }
@@ -110,5 +152,40 @@ void apply_xsph(const usph_pass_context& c);
 // hydrostatic_start.cpp: setup of the initial compression.
 void derive_sound_speed(const usph_pass_context& c);
 void hydrostatic_start(const usph_pass_context& c);
+// dfsph.cpp: the divergence-free and constant-density solves and their passes.
+void dfsph_factor(const usph_pass_context& c);
+void dfsph_divergence_source(const usph_pass_context& c);
+void dfsph_density_source(const usph_pass_context& c);
+void dfsph_accel(const usph_pass_context& c);
+void dfsph_divergence_update(const usph_pass_context& c);
+void dfsph_density_update(const usph_pass_context& c);
+void dfsph_apply_divergence(const usph_pass_context& c);
+void dfsph_apply_density(const usph_pass_context& c);
+usph_status dfsph_divergence_solve(const usph_pass_context& c);
+usph_status dfsph_density_solve(const usph_pass_context& c);
+
+// The pass table (its order is the run_pass index, found by name with pass_index).
+inline constexpr usph_pass_desc passes[] = {
+    usph::sdk::pass("boundary_volume", USPH_PASS_PAIR, USPH_STAGE_SETUP, &usph::sdk::kernel<&boundary_volume>),
+    usph::sdk::pass("pack", USPH_PASS_PARTICLE, USPH_STAGE_BEGIN, &usph::sdk::kernel<&pack>),
+    usph::sdk::pass("density", USPH_PASS_PAIR, USPH_STAGE_DENSITY, &usph::sdk::kernel<&density>),
+    usph::sdk::pass("dfsph_factor", USPH_PASS_PAIR, USPH_STAGE_DENSITY, &usph::sdk::kernel<&dfsph_factor>),
+    usph::sdk::pass("equation_of_state", USPH_PASS_PARTICLE, USPH_STAGE_STATE, &usph::sdk::kernel<&equation_of_state>),
+    usph::sdk::pass("pressure_viscosity", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&forces>),
+    usph::sdk::pass("xsph", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE, &usph::sdk::kernel<&apply_xsph>),
+    usph::sdk::on_demand_pass("dfsph_divergence_source", USPH_PASS_PAIR, USPH_STAGE_STATE,
+                              &usph::sdk::kernel<&dfsph_divergence_source>),
+    usph::sdk::on_demand_pass("dfsph_accel", USPH_PASS_PAIR, USPH_STAGE_STATE, &usph::sdk::kernel<&dfsph_accel>),
+    usph::sdk::on_demand_pass("dfsph_divergence_update", USPH_PASS_PAIR, USPH_STAGE_STATE,
+                              &usph::sdk::kernel<&dfsph_divergence_update>),
+    usph::sdk::on_demand_pass("dfsph_apply_divergence", USPH_PASS_PARTICLE, USPH_STAGE_STATE,
+                              &usph::sdk::kernel<&dfsph_apply_divergence>),
+    usph::sdk::on_demand_pass("dfsph_density_source", USPH_PASS_PAIR, USPH_STAGE_INTEGRATE,
+                              &usph::sdk::kernel<&dfsph_density_source>),
+    usph::sdk::on_demand_pass("dfsph_density_update", USPH_PASS_PAIR, USPH_STAGE_INTEGRATE,
+                              &usph::sdk::kernel<&dfsph_density_update>),
+    usph::sdk::on_demand_pass("dfsph_apply_density", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE,
+                              &usph::sdk::kernel<&dfsph_apply_density>),
+};
 
 }  // namespace usph_fluid

@@ -2,7 +2,8 @@
 // (eq. 7 Tait equation of state, eq. 10 artificial viscosity), in the number-density form of Solenthaler &
 // Pajarola 2008 (eq. 4-8), with the laminar viscosity of Morris, Fox & Zhu 1997 (eq. 8), XSPH (Monaghan 1989) and
 // the boundary pressure and friction of Akinci et al. 2012 (eq. 10). Pair terms between fluid particles carry the
-// SDK's pair weight min(w_i, w_j); terms against boundary particles carry w_i.
+// SDK's pair weight min(w_i, w_j); terms against boundary particles carry w_i. With pressure_solver: dfsph the
+// force pass keeps only the viscous terms (the pressure comes from dfsph.cpp's solves).
 #include <algorithm>
 #include <cmath>
 
@@ -93,7 +94,9 @@ void equation_of_state(const usph_pass_context& c) {
     }
     const double w = usph::sdk::weight(c, i);
     double p = 0.0;
-    if (w > 0.0) {
+    // DFSPH writes its own pressure (dfsph.cpp); its particles take no Tait pressure and no artificial viscosity.
+    const bool tait = w > 0.0 && !in.dfsph;
+    if (tait) {
       const double rho0 = usph::sdk::get(c, rest_density, i);
       const double cs = sound_speed(c, i);
       const double gamma = usph::sdk::get(c, tait_gamma, i);
@@ -114,7 +117,7 @@ void equation_of_state(const usph_pass_context& c) {
     s.visc_volume = c.mass[i] / rho;
     s.visc_nu = w > 0.0 ? usph::sdk::get(c, viscosity, i) : 0.0;
     s.mass = c.mass[i];
-    s.av = w > 0.0 ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
+    s.av = tait ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
     s.weight = w;
   }
 }
@@ -158,7 +161,7 @@ template <class G, bool Xsph, uint32_t Type>
     const double rho = c.density[i];
     const double rho0 = usph::sdk::get(c, rest_density, i);
     const double m = c.mass[i];
-    const double pr = c.pressure[i];
+    const double pr = in.dfsph ? 0.0 : c.pressure[i];
     // Pressure coefficients: fluid neighbors m_i p_i/rho_i^2 + term_j/m_i; boundary neighbors get the particle's
     // own pressure mirrored at rest density, times psi_b = rho0 V_b (Akinci 2012, eq. 10).
     const double own = m * pr / (rho * rho);

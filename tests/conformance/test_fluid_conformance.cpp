@@ -45,7 +45,7 @@ std::array<double, 3> momentum(const usph::core::Simulation& sim, double& scale)
 }  // namespace
 
 void check_momentum(const std::string& fluid, const std::string& scene_keys = "", const std::string& up = "water",
-                    const std::string& down = "heavy") {
+                    const std::string& down = "heavy", int64_t min_steps = 100) {
   auto run = validation::load(shear_box(fluid, scene_keys, up, down), 0.05);
   run->sim->setup();
   double scale0;
@@ -53,7 +53,7 @@ void check_momentum(const std::string& fluid, const std::string& scene_keys = ""
   run->sim->advance_to(0.2);
   double scale1;
   const auto p1 = momentum(*run->sim, scale1);
-  EXPECT_GT(run->sim->steps(), 100);
+  EXPECT_GT(run->sim->steps(), min_steps);
   for (int a = 0; a < 2; ++a) EXPECT_NEAR(p1[size_t(a)], p0[size_t(a)], 1e-12 * scale0) << "axis " << a << ": " << fluid;
   EXPECT_GT(scale1, 0.2 * scale0) << "the shear flow should still be moving";
 }
@@ -120,6 +120,46 @@ TEST(InitialState, FrameZeroDensityEqualsTheFirstStatePass) {
   EXPECT_GT(column.front(), 500.0);
   EXPECT_LT(column.back(), 1010.0);
   EXPECT_NEAR(column[column.size() / 2], 1000.0, 10.0) << "median";
+}
+
+// DFSPH's pressure acceleration -sum_j V_j (kappa_i + rho0_j/rho0_i kappa_j) grad W is pair-symmetric in the
+// mass-weighted sense, also between fluids of different rest density, so its solves conserve momentum too.
+TEST(FluidConformance, DfsphSolvesConserveMomentum) {
+  check_momentum("viscosity: 0.01, pressure_solver: dfsph", "", "water", "heavy", 5);
+}
+
+TEST(FluidConformance, DfsphWithPartialWeightsConservesMomentum) {
+  check_momentum("viscosity: 0.01, pressure_solver: dfsph", "", "{use: water, weight: 0.3}", "{use: heavy, weight: 0.8}",
+                 5);
+}
+
+// A fluid instance of weight 0 adds nothing: the dam break with a second, weightless DFSPH instance is the same run.
+TEST(FluidConformance, DfsphInstanceOfWeightZeroChangesNothing) {
+  auto final_state = [](bool extra) {
+    auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak2d.yaml", 0.05,
+                                [extra](usph::host::SceneSpec& s) {
+                                  for (auto& b : s.behaviors)
+                                    if (b.name == "water") b.node["pressure_solver"] = "dfsph";
+                                  if (!extra) return;
+                                  // A fresh spec: a copied one would share (and, assigned, overwrite) water's YAML node.
+                                  usph::host::BehaviorSpec ghost;
+                                  ghost.name = "ghost";
+                                  ghost.plugin = "fluid";
+                                  ghost.node = YAML::Load("{plugin: fluid, pressure_solver: dfsph, viscosity: 5}");
+                                  s.behaviors.push_back(ghost);
+                                  usph::host::BehaviorUse u;
+                                  u.name = "ghost";
+                                  u.weight = 0.0;
+                                  s.sets[0].behaviors.push_back(u);
+                                });
+    run->sim->setup();
+    run->sim->advance_to(0.2);
+    std::map<int64_t, std::array<double, 4>> out;
+    const auto& ps = run->sim->particles();
+    for (int32_t i = 0; i < ps.size(); ++i) out[ps.ids()[i]] = {ps.x(0)[i], ps.x(1)[i], ps.v(0)[i], ps.v(1)[i]};
+    return out;
+  };
+  EXPECT_EQ(final_state(false), final_state(true));
 }
 
 TEST(FluidConformance, SameResultWithOneAndTwoThreads) {

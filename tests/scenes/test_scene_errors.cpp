@@ -94,6 +94,8 @@ const std::vector<std::string> error_scenes = {
     "track_weight_out_of_range",     // a keyframed weight above 1
     "track_unknown_interpolation",   // did-you-mean on an interpolation name
     "track_on_vector_property",      // a track on a vec3 property
+    "dfsph_zero_tolerance",          // a DFSPH tolerance of 0 (must be > 0)
+    "dfsph_zero_iterations",         // DFSPH max_iterations below 1
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

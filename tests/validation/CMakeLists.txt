@@ -1,6 +1,6 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic dambreak timeline_scenes fluid_parameters)
+foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -11,8 +11,9 @@ add_test(NAME validation_hydrostatic_coarse COMMAND test_hydrostatic --gtest_fil
 add_test(NAME validation_dambreak_coarse COMMAND test_dambreak --gtest_filter=DamBreak.*)
 add_test(NAME validation_timeline_coarse COMMAND test_timeline_scenes --gtest_filter=LayeredFluids.*:WaterToHoney.*)
 add_test(NAME validation_fluid_parameters COMMAND test_fluid_parameters)
+add_test(NAME validation_dfsph_coarse COMMAND test_dfsph)
 set_tests_properties(validation_hydrostatic_coarse validation_dambreak_coarse validation_timeline_coarse
-  validation_fluid_parameters PROPERTIES
+  validation_fluid_parameters validation_dfsph_coarse PROPERTIES
   LABELS validation TIMEOUT 600)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_dambreak_fine COMMAND test_dambreak --gtest_filter=DamBreakFine.*)

@@ -14,8 +14,9 @@
  * disjoint particle ranges and must write only to the particles of their range (gather, never scatter). Stage
  * hooks, max_dt, create and destroy are called from one thread at a time.
  *
- * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d. A 1.0 plugin loads unchanged (the
- * host zero-fills what it lacks).
+ * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d and usph_behavior_desc.summary, names
+ * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE. A 1.0 plugin
+ * loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -83,6 +84,8 @@ typedef int32_t usph_status;
 #define USPH_NON_FINITE 4       /* the behavior detected NaN or infinity in its own results */
 #define USPH_EXCEPTION 5        /* a C++ exception was caught at the boundary (sdk.hpp's firewall) */
 #define USPH_UNSUPPORTED 6      /* e.g. a 2D-only behavior in a 3D scene */
+#define USPH_UNSTABLE 7         /* 1.1: the behavior's own stability check failed (a solver's error far above its
+                                   tolerance): the host rolls the step back and retries it at half the step */
 
 /* report() levels */
 #define USPH_LOG_INFO 0
@@ -242,11 +245,13 @@ typedef struct usph_pass_context {
 
 typedef usph_status (*usph_kernel_fn)(const usph_pass_context* ctx);
 
+#define USPH_PASS_ON_DEMAND 0x1u /* 1.1: run only through usph_host_api.run_pass, never by its stage */
+
 typedef struct usph_pass_desc {
   uint32_t struct_size;
   uint32_t kind;  /* USPH_PASS_* */
-  uint32_t stage; /* USPH_STAGE_*, not SETUP's neighbors */
-  uint32_t reserved;
+  uint32_t stage; /* USPH_STAGE_*, not SETUP's neighbors; for an on-demand pass, the stage whose hook runs it */
+  uint32_t flags; /* 1.1: USPH_PASS_ON_DEMAND (1.0 plugins leave this reserved field 0) */
   const char* name; /* shown in the plan and in error messages */
   usph_kernel_fn kernel;
 } usph_pass_desc;
@@ -318,6 +323,10 @@ typedef struct usph_behavior_desc {
   /* Optional per-instance state (MuJoCo-style: the descriptor is stateless, the instance holds state). */
   usph_status (*create)(const usph_instance_info* info, void** out_instance);
   void (*destroy)(void* instance);
+
+  /* 1.1, optional: run statistics for the run's summary line (a solver's iteration counts), one line of plain
+   * text written into buf (NUL-terminated, at most size bytes). Called once, serially, at the end of a run. */
+  usph_status (*summary)(void* instance, char* buf, uint32_t size);
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {

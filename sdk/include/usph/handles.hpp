@@ -51,6 +51,7 @@ void no_channel_of_this_name_in_the_table();
 void this_channel_has_another_element_type();
 void this_channel_is_ragged_use_ragged_handle();
 void this_channel_is_flat_use_channel_handle();
+void no_pass_of_this_name_in_the_table();
 
 constexpr bool same_name(const char* a, const char* b) {
   if (!a || !b) return false;
@@ -114,6 +115,15 @@ template <class T, size_t N>
 consteval RaggedHandle<T> ragged_handle(const usph_channel_desc (&table)[N], const char* name) {
   const uint32_t k = detail::channel_index<T>(table, name, true);
   return RaggedHandle<T>{k, table[k].components};
+}
+
+// The index of pass `name` in the pass table, for usph_host_api.run_pass.
+template <size_t N>
+consteval uint32_t pass_index(const usph_pass_desc (&table)[N], const char* name) {
+  for (size_t k = 0; k < N; ++k)
+    if (detail::same_name(table[k].name, name)) return uint32_t(k);
+  detail::no_pass_of_this_name_in_the_table();
+  return 0;
 }
 
 // ---- accessors -----------------------------------------------------------------------------------------------

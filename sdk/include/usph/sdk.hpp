@@ -78,6 +78,11 @@ constexpr usph_pass_desc pass(const char* name, uint32_t kind, uint32_t stage, u
   return usph_pass_desc{sizeof(usph_pass_desc), kind, stage, 0u, name, kernel};
 }
 
+// A pass the host never runs by itself: a hook of `stage` runs it with host->run_pass (an iterative solver's sweep).
+constexpr usph_pass_desc on_demand_pass(const char* name, uint32_t kind, uint32_t stage, usph_kernel_fn kernel) {
+  return usph_pass_desc{sizeof(usph_pass_desc), kind, stage, USPH_PASS_ON_DEMAND, name, kernel};
+}
+
 // A behavior with no channels of its own.
 template <size_t N, size_t K>
 constexpr usph_behavior_desc behavior(const char* id, const char* version, const char* doc,

@@ -145,6 +145,8 @@ class Simulation {
   // Number of pair passes run per step by active behaviors (for ns-per-interaction figures).
   int pair_passes_per_step() const;
   std::string describe_plan() const;
+  // The behaviors' own run statistics (usph_behavior_desc.summary), "id: text; id: text"; empty when none.
+  std::string behavior_summaries() const;
   // Names of the behavior instances used by set s with a non-zero weight.
   std::string active_behaviors(int set) const;
   // When each behavior instance of a set is active (weight > 0), for the plan.
