@@ -1,5 +1,7 @@
 #include "study.hpp"
 
+#include "release_delay.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -39,6 +41,9 @@ struct Study {
   double reference_spacing = 0.0;
   std::string quantity = "max_x";
   int samples = 10;
+  // measure martin_moyce_front: "fit" (a release delay fitted per run, release_delay.hpp) or a fixed delay in T.
+  std::string release_delay = "fit";
+  double fixed_delay = 0.0;
   int threads = 0;
   fs::path out;
   std::vector<Axis> grid;
@@ -95,15 +100,15 @@ Study parse_study(const fs::path& file) {
     if (it->first.Scalar() != "study" && it->first.Scalar() != "grid")
       throw SceneError(at(f, it->first) + "unknown key '" + it->first.Scalar() + "' (expected study, grid)");
   const YAML::Node s = root["study"];
-  const std::vector<std::string> keys{"scene",     "mode",    "measure", "reference", "reference_spacing", "quantity",
-                                      "samples",   "end",     "threshold", "threads", "output"};
+  const std::vector<std::string> keys{"scene",   "mode",      "measure", "reference", "reference_spacing", "quantity",
+                                      "samples", "end",       "threshold", "threads", "output", "release_delay"};
   for (auto it = s.begin(); it != s.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
       std::string msg = at(f, it->first) + "unknown key '" + k + "' in 'study'";
       if (auto near = closest_name(k, keys); !near.empty()) msg += "; did you mean '" + near + "'?";
       throw SceneError(msg + " (expected one of: scene, mode, measure, reference, reference_spacing, quantity, samples, "
-                             "end, threshold, threads, output)");
+                             "end, threshold, threads, output, release_delay)");
     }
   }
   if (!s["scene"]) throw SceneError(at(f, s) + "missing required key 'scene' in 'study'");
@@ -121,6 +126,17 @@ Study parse_study(const fs::path& file) {
   if (st.measure == "martin_moyce_front") {
     if (!s["reference"]) throw SceneError(at(f, s) + "measure martin_moyce_front needs 'reference' (a T,Z CSV)");
     st.reference = file.parent_path() / s["reference"].Scalar();
+  }
+  if (const YAML::Node d = s["release_delay"]) {
+    if (st.measure != "martin_moyce_front")
+      throw SceneError(at(f, d) + "'release_delay' belongs to measure martin_moyce_front, not " + st.measure);
+    st.release_delay = d.Scalar();
+    if (st.release_delay != "fit") {
+      char* rest = nullptr;
+      st.fixed_delay = std::strtod(st.release_delay.c_str(), &rest);
+      if (!rest || *rest || !(st.fixed_delay >= 0.0 && st.fixed_delay <= 1.0))
+        throw SceneError(at(f, d) + "'release_delay' must be fit or a delay in T in [0, 1], got '" + st.release_delay + "'");
+    }
   }
   auto number = [&](const YAML::Node& n, const char* key) {
     try {
@@ -168,6 +184,7 @@ struct Result {
   std::vector<std::string> values;
   std::string status, diagnostic;
   double wall = 0, error = std::nan("");
+  double release_delay = std::nan("");  // martin_moyce_front: the delay in T the error is measured with
   long long steps = 0, particles = 0, rejected = 0;
 };
 
@@ -228,11 +245,13 @@ const core::ParticleSet* first_fluid(const core::Simulation& sim, int& index) {
   return nullptr;
 }
 
-// Mean relative error of the surge front against Martin & Moyce's (T, Z) over the points the run reaches.
-double martin_moyce(core::Simulation& sim, const Study& st, double end, const SceneSpec& scene) {
+// Mean relative error of the surge front against Martin & Moyce's (T, Z) over the points the run reaches, with the
+// run shifted by the study's release delay (fitted per run by default): the run at T - dT against the experiment
+// at T. The front is sampled every 0.02 in T so that it can be shifted.
+double martin_moyce(core::Simulation& sim, const Study& st, double end, const SceneSpec& scene, Result& r) {
   std::ifstream in(st.reference);
   if (!in) throw std::runtime_error("cannot read the reference " + st.reference.string());
-  std::vector<std::pair<double, double>> ref;
+  FrontTrack ref;
   for (std::string line; std::getline(in, line);) {
     double T, Z;
     if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && std::sscanf(line.c_str(), "%lf,%lf", &T, &Z) == 2)
@@ -247,20 +266,29 @@ double martin_moyce(core::Simulation& sim, const Study& st, double end, const Sc
       break;
     }
   const double ts = std::sqrt(2.0 * 9.81 / a);
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& [T, Z] : ref) {
-    if (T / ts > end + 1e-12) break;
-    sim.advance_to(T / ts);
-    double front = -1e300;
+  auto front = [&] {
+    double x = -1e300;
     const auto& ps = sim.particles();
     for (int32_t i = 0; i < ps.size(); ++i)
-      if (ps.sets()[i] == fluid) front = std::max(front, ps.x(0)[i]);
-    sum += std::abs(front / a - Z) / Z;
-    ++n;
+      if (ps.sets()[i] == fluid) x = std::max(x, ps.x(0)[i]);
+    return x / a;
+  };
+  FrontTrack track{{0.0, front()}};
+  const double T_end = end * ts;
+  for (double T = 0.02; T <= T_end + 1e-9; T += 0.02) {
+    sim.advance_to(std::min(end, T / ts));
+    track.emplace_back(T, front());
   }
   sim.advance_to(end);
-  return n ? sum / n : std::nan("");
+  if (st.release_delay == "fit") {
+    const ReleaseDelayFit fit = fit_release_delay(track, ref, T_end);
+    r.release_delay = fit.delay;
+    if (fit.at_bound) r.diagnostic = "the fitted release delay lies at a bound of [0, 0.3]";
+    return fit.errors.points ? fit.errors.mean : std::nan("");
+  }
+  r.release_delay = st.fixed_delay;
+  const FrontErrors e = front_errors(track, ref, T_end, st.fixed_delay);
+  return e.points ? e.mean : std::nan("");
 }
 
 // Pressure profile (10 layers) against rho0 g (H - y), normalised by rho0 g H, at the end.
@@ -422,7 +450,7 @@ Result run_one(const Study& st, const std::vector<std::string>& values, const St
   try {
     sim = build_simulation(scene);
     sim->setup();
-    if (st.measure == "martin_moyce_front") r.error = martin_moyce(*sim, st, end, scene);
+    if (st.measure == "martin_moyce_front") r.error = martin_moyce(*sim, st, end, scene, r);
     else if (st.measure == "hydrostatic_profile") r.error = hydrostatic(*sim, end);
     else r.error = finer_run_error(sample_quantity(*sim, st, end), reference);
     r.status = (st.threshold >= 0 && !(r.error <= st.threshold)) ? "inaccurate" : "stable";
@@ -439,12 +467,13 @@ std::string results_csv(const Study& st, const std::vector<Result>& results) {
   std::ostringstream os;
   os << "run";
   for (const auto& a : st.grid) os << "," << a.key;
-  os << ",status,error,wall_s,steps,rejected_steps,particles,diagnostic\n";
+  os << ",status,error,release_delay,wall_s,steps,rejected_steps,particles,diagnostic\n";
   for (const auto& r : results) {
     os << csv_quote(r.id);
     for (const auto& v : r.values) os << "," << csv_quote(v);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, ",%s,%.6g,%.4f,%lld,%lld,%lld,", r.status.c_str(), r.error, r.wall, r.steps,
+    char buf[200], delay[32] = "";
+    if (std::isfinite(r.release_delay)) std::snprintf(delay, sizeof delay, "%.4f", r.release_delay);
+    std::snprintf(buf, sizeof buf, ",%s,%.6g,%s,%.4f,%lld,%lld,%lld,", r.status.c_str(), r.error, delay, r.wall, r.steps,
                   r.rejected, r.particles);
     os << buf << csv_quote(r.diagnostic) << "\n";
   }
@@ -465,18 +494,19 @@ int run_study(const fs::path& study_file, const StudyOptions& opt) {
     const auto rows = read_csv(csv);
     for (size_t i = 1; i < rows.size(); ++i) {
       const auto& row = rows[i];
-      if (row.size() != st.grid.size() + 8) continue;
+      if (row.size() != st.grid.size() + 9) continue;
       Result r;
       r.id = row[0];
       r.values.assign(row.begin() + 1, row.begin() + 1 + long(st.grid.size()));
       const size_t b = 1 + st.grid.size();
       r.status = row[b];
       r.error = row[b + 1].empty() ? std::nan("") : std::stod(row[b + 1]);
-      r.wall = std::stod(row[b + 2]);
-      r.steps = std::stoll(row[b + 3]);
-      r.rejected = std::stoll(row[b + 4]);
-      r.particles = std::stoll(row[b + 5]);
-      r.diagnostic = row[b + 6];
+      r.release_delay = row[b + 2].empty() ? std::nan("") : std::stod(row[b + 2]);
+      r.wall = std::stod(row[b + 3]);
+      r.steps = std::stoll(row[b + 4]);
+      r.rejected = std::stoll(row[b + 5]);
+      r.particles = std::stoll(row[b + 6]);
+      r.diagnostic = row[b + 7];
       done.insert(r.id);
       results.push_back(r);
     }

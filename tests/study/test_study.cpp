@@ -199,3 +199,44 @@ TEST(Study, FinerRunReferenceNotFinerThanTheSceneIsAnError) {
       << r.output;
   fs::remove_all(dir);
 }
+
+// martin_moyce_front fits a release delay per run by default (the run at T - dT against the experiment at T) and
+// writes it to results.csv; a fixed delay of 0 is the unshifted comparison, which the fit can only improve on.
+TEST(Study, MartinMoyceFrontFitsAReleaseDelayAndRecordsIt) {
+  auto study_with = [](const std::string& delay) {
+    const fs::path out = fresh_dir("delay_" + delay);
+    const fs::path file = fs::path(USPH_SOURCE_DIR) / "tests" / "study" / ("delay_" + delay + ".yaml");
+    std::ifstream in(fs::path(USPH_SOURCE_DIR) / "tests" / "study" / "dambreak_release_delay.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.replace(text.rfind("DELAY"), 5, delay);
+    std::ofstream(file) << text;
+    const Result r = run("study '" + file.string() + "' --out '" + out.string() + "' --no-charts");
+    fs::remove(file);
+    EXPECT_EQ(r.status, 0) << r.output;
+    const auto t = rows(out / "results.csv");
+    EXPECT_EQ(t.size(), 2u);
+    return std::make_pair(std::stod(t[1][column(t[0], "error")]), t[1][column(t[0], "release_delay")]);
+  };
+  const auto [fitted_error, fitted] = study_with("fit");
+  const auto [raw_error, none] = study_with("0");
+  EXPECT_EQ(none, "0.0000");
+  const double dT = std::stod(fitted);
+  EXPECT_GT(dT, 0.0);
+  EXPECT_LT(dT, 0.3);
+  EXPECT_LT(fitted_error, raw_error) << "dT = " << dT;
+}
+
+TEST(Study, ReleaseDelayThatIsNotANumberNamesTheLine) {
+  const fs::path file = fs::temp_directory_path() / ("usph_bad_delay_" + std::to_string(::getpid()) + ".yaml");
+  std::ifstream in(fs::path(USPH_SOURCE_DIR) / "tests" / "study" / "dambreak_release_delay.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.rfind("DELAY"), 5, "soon");
+  text.replace(text.find("../../examples"), 14, std::string(USPH_SOURCE_DIR) + "/examples");
+  std::ofstream(file) << text;
+  const Result r = run("study '" + file.string() + "' --no-charts");
+  fs::remove(file);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(file.string() + ":9:18: error: 'release_delay' must be fit or a delay in T in [0, 1], got 'soon'"),
+            std::string::npos)
+      << r.output;
+}

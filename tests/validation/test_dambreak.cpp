@@ -1,5 +1,7 @@
 // 2D dam break against Martin & Moyce (1952): surge front Z = x/a against T = t sqrt(2 g / a), mass and particle
-// count conserved, no particle leaves the tank.
+// count conserved, no particle leaves the tank. The experiment's release (a diaphragm that takes time to clear) is
+// not in the model, so the comparison fits one release delay dT per experiment series (host/src/release_delay.hpp:
+// the run at T - dT against the experiment at T, least squares, dT in [0, 0.3]) and prints the unshifted figures too.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,26 +13,22 @@
 #include <utility>
 #include <vector>
 
+#include "release_delay.hpp"
 #include "scene_runner.hpp"
 
 namespace {
 
+using usph::host::FrontTrack;
+using usph::host::ReleaseDelayFit;
+
 struct Figures {
-  double mean_rel = 0, worst_rel = 0;
+  double mean_rel = 0, worst_rel = 0;  // unshifted, against the a = 2.25 in series
   bool mass_exact = true;
   double penetration = 0;  // deepest fluid particle centre past a wall face, in particle spacings (0: inside)
+  ReleaseDelayFit fit_large, fit_small;  // the fitted release delay against each series (2.25 in, 1.125 in)
 };
 
-// The track's Z at T, linear between samples (NaN outside it).
-double track_at(const std::vector<std::pair<double, double>>& track, double T) {
-  for (size_t k = 1; k < track.size(); ++k)
-    if (track[k - 1].first <= T && T <= track[k].first) {
-      const auto& [T0, Z0] = track[k - 1];
-      const auto& [T1, Z1] = track[k];
-      return Z0 + (Z1 - Z0) * (T - T0) / std::max(T1 - T0, 1e-12);
-    }
-  return std::nan("");
-}
+double track_at(const FrontTrack& track, double T) { return usph::host::front_at(track, T); }
 
 // The experiment's other column (a = 1.125 in): printed, not asserted, to show how far the two scales agree.
 void compare_with_series(const std::vector<std::pair<double, double>>& track, const std::string& file) {
@@ -46,30 +44,29 @@ void compare_with_series(const std::vector<std::pair<double, double>>& track, co
   std::printf(" mean %.1f %%, worst %.1f %%\n", 100 * mean / std::max(1, points), 100 * worst);
 }
 
-// For the owner of the 10 % criterion: the worst point if the experiment's column began to move dT after its
-// clock started, i.e. the run at T - dT against the experiment at T (the Lethe dam-break example compares with a
-// fixed shift of 0.175). Printed, never asserted.
-void print_with_release_delay(const std::vector<std::pair<double, double>>& track,
-                              const std::vector<std::pair<double, double>>& ref, const std::vector<double>& shifts) {
-  for (const double dT : shifts) {
-    double worst = 0.0;
-    for (const auto& [T, Z] : ref)
-      if (T <= 3.0) worst = std::max(worst, std::abs(track_at(track, T - dT) - Z) / Z);
-    std::printf("  with a release delay of dT = %.3f in the experiment: worst %.1f %%\n", dT, 100 * worst);
-  }
+// The fitted release delay against one series, printed with the errors it leaves.
+ReleaseDelayFit fit_and_print(const FrontTrack& track, const std::string& file) {
+  const FrontTrack ref = validation::read_csv2(file);
+  const ReleaseDelayFit fit = usph::host::fit_release_delay(track, ref, 3.0);
+  std::printf("  release delay fitted against %s: dT = %.4f%s; with it, mean %.1f %%, worst %.1f %% over %d points\n",
+              file.substr(file.find_last_of('/') + 1).c_str(), fit.delay, fit.at_bound ? " (AT THE BOUND of [0, 0.3])" : "",
+              100 * fit.errors.mean, 100 * fit.errors.worst, fit.errors.points);
+  return fit;
 }
 
 // The front track as CSV (T, Z) in the working directory, for tools/dambreak_front_chart.py; written to a
 // temporary name and renamed, so a reader never sees half a file.
-void write_track(const std::vector<std::pair<double, double>>& track, double cells) {
+void write_track(const std::vector<std::pair<double, double>>& track, double cells, const std::string& solver,
+                 double delay) {
   char name[64];
-  std::snprintf(name, sizeof name, "dambreak_front_a%g.csv", cells);
+  std::snprintf(name, sizeof name, "dambreak_front_%sa%g.csv", solver == "wcsph" ? "" : (solver + "_").c_str(), cells);
   const std::string tmp = std::string(name) + ".tmp";
   FILE* f = std::fopen(tmp.c_str(), "w");
   bool ok = f != nullptr;
   if (f) {
-    std::fprintf(f, "# usph dam break (examples/scenes/dambreak2d.yaml), d = a/%g: surge front Z = x/a against "
-                    "T = t sqrt(2 g / a)\nT,Z\n", cells);
+    std::fprintf(f, "# usph dam break (examples/scenes/dambreak2d.yaml, %s), d = a/%g: surge front Z = x/a against "
+                    "T = t sqrt(2 g / a)\n# release_delay: %.4f (fitted against Martin & Moyce a = 2.25 in)\nT,Z\n",
+                 solver.c_str(), cells, delay);
     for (const auto& [T, Z] : track) std::fprintf(f, "%.4f,%.5f\n", T, Z);
     ok = std::fclose(f) == 0 && std::rename(tmp.c_str(), name) == 0;
   }
@@ -82,6 +79,7 @@ struct Variant {
   std::string name;
   double scale = 1.0;
   std::function<void(usph::host::SceneSpec&)> edit;
+  std::string solver = "wcsph";  // the fluid's pressure_solver
 };
 
 // The fluid behavior's property, as if the scene file set it.
@@ -103,6 +101,8 @@ Figures run_dambreak(double spacing_over_a, const Variant& v = {}) {
                                     set.shape.min[k] *= v.scale, set.shape.max[k] *= v.scale;
                                 // Speeds scale with sqrt(g a).
                                 s.max_speed *= std::sqrt(v.scale);
+                                for (auto& b : s.behaviors)
+                                  if (b.plugin == "fluid") b.node["pressure_solver"] = v.solver;
                                 if (v.edit) v.edit(s);
                               });
   usph::core::Simulation& sim = *run->sim;
@@ -121,7 +121,8 @@ Figures run_dambreak(double spacing_over_a, const Variant& v = {}) {
   const int32_t n0 = ps.size();
   Figures f;
   int points = 0;
-  std::printf("dam break d = %g m (a/%g)%s%s:\n", spacing, a / spacing, v.name.empty() ? "" : ", ", v.name.c_str());
+  std::printf("dam break d = %g m (a/%g), %s%s%s:\n", spacing, a / spacing, v.solver.c_str(), v.name.empty() ? "" : ", ",
+              v.name.c_str());
   auto front_now = [&] {
     double front = -1e9;
     for (int32_t i = 0; i < ps.size(); ++i)
@@ -167,8 +168,9 @@ Figures run_dambreak(double spacing_over_a, const Variant& v = {}) {
     track.emplace_back(Ts, front_now());
   }
   compare_with_series(track, std::string(USPH_REFDATA_DIR) + "/martin_moyce_1952_front_n2_2_a1.125in.csv");
-  print_with_release_delay(track, ref, {0.175, 0.2});
-  if (v.name.empty()) write_track(track, a / spacing);
+  f.fit_large = fit_and_print(track, ref_file);
+  f.fit_small = fit_and_print(track, std::string(USPH_REFDATA_DIR) + "/martin_moyce_1952_front_n2_2_a1.125in.csv");
+  if (v.name.empty()) write_track(track, a / spacing, v.solver, f.fit_large.delay);
   // Front speed dZ/dT between the last two points, run against experiment.
   if (points >= 2) {
     const auto& e1 = ref[size_t(points - 2)];
@@ -182,7 +184,7 @@ Figures run_dambreak(double spacing_over_a, const Variant& v = {}) {
               lag_sum / std::max(1, points), 1e3 * lag_sum / std::max(1, points) / std::sqrt(2 * g / 0.05715));
   f.mean_rel /= std::max(1, points);
   f.mass_exact = fluid_mass() == m0 && ps.size() == n0;
-  std::printf("  mean relative error %.1f %%, worst %.1f %% over %d points (T <= 3), %lld steps\n", 100 * f.mean_rel,
+  std::printf("  unshifted: mean relative error %.1f %%, worst %.1f %% over %d points (T <= 3), %lld steps\n", 100 * f.mean_rel,
               100 * f.worst_rel, points, (long long)sim.steps());
   if (f.penetration > 0.0) std::printf("  a fluid particle centre went %.2f d past a wall face\n", f.penetration);
   return f;
@@ -191,22 +193,47 @@ Figures run_dambreak(double spacing_over_a, const Variant& v = {}) {
 }  // namespace
 
 // Coarse (a/25) in the default suite: the front within 20 % at every point (the resolution's own error is
-// several per cent; see the fine test for the 10 % criterion).
+// several per cent; see the fine test for the criterion), and a release delay inside its bounds.
 TEST(DamBreak, CoarseFrontFollowsMartinMoyceAndMassIsConserved) {
   const Figures f = run_dambreak(0.04);
   EXPECT_LT(f.worst_rel, 0.20);
+  EXPECT_FALSE(f.fit_large.at_bound) << "dT = " << f.fit_large.delay;
+  EXPECT_FALSE(f.fit_small.at_bound) << "dT = " << f.fit_small.delay;
   EXPECT_EQ(f.penetration, 0.0) << "a particle left the tank";
   EXPECT_TRUE(f.mass_exact) << "fluid mass or particle count changed";
 }
 
-TEST(DamBreakFine, FrontWithinTenPercentOfMartinMoyce) {
+// The criterion (the DFSPH issue, section 1): against each series, one release delay inside [0, 0.3] (not at a
+// bound), after which every point with T <= 3 is within 5 % at a/100; converged: the delays fitted at a/50 and
+// a/100 differ by at most 0.03.
+void expect_criterion(const std::string& solver) {
+  Variant v;
+  v.solver = solver;
+  const Figures coarse = run_dambreak(0.02, v);
+  const Figures fine = run_dambreak(0.01, v);
+  for (const auto* f : {&coarse, &fine}) {
+    EXPECT_FALSE(f->fit_large.at_bound) << solver << ": dT = " << f->fit_large.delay;
+    EXPECT_FALSE(f->fit_small.at_bound) << solver << ": dT = " << f->fit_small.delay;
+  }
+  EXPECT_LE(fine.fit_large.errors.worst, 0.05) << solver << " a/100 against a = 2.25 in, dT = " << fine.fit_large.delay;
+  EXPECT_LE(fine.fit_small.errors.worst, 0.05) << solver << " a/100 against a = 1.125 in, dT = " << fine.fit_small.delay;
+  EXPECT_LE(std::abs(coarse.fit_large.delay - fine.fit_large.delay), 0.03) << solver << ": a/50 against a/100";
+  EXPECT_LE(std::abs(coarse.fit_small.delay - fine.fit_small.delay), 0.03) << solver << ": a/50 against a/100";
+  EXPECT_EQ(fine.penetration, 0.0) << "a particle left the tank";
+  EXPECT_TRUE(fine.mass_exact);
+  std::printf("%s: dT a/50 %.4f, a/100 %.4f (2.25 in); %.4f, %.4f (1.125 in); unshifted worst at a/100 %.1f %%\n",
+              solver.c_str(), coarse.fit_large.delay, fine.fit_large.delay, coarse.fit_small.delay,
+              fine.fit_small.delay, 100 * fine.worst_rel);
+}
+
+TEST(DamBreakFine, FrontWithinFivePercentAfterTheFittedReleaseDelay) {
   if (!std::getenv("USPH_FINE")) GTEST_SKIP() << "fine resolution runs under the validation_fine label";
-  // a/50 first, printed only: with a/25 and a/100 it shows how the error moves with resolution.
-  run_dambreak(0.02);
-  const Figures f = run_dambreak(0.01);
-  EXPECT_LT(f.worst_rel, 0.10);
-  EXPECT_EQ(f.penetration, 0.0) << "a particle left the tank";
-  EXPECT_TRUE(f.mass_exact);
+  expect_criterion("wcsph");
+}
+
+TEST(DamBreakFine, DfsphFrontWithinFivePercentAfterTheFittedReleaseDelay) {
+  if (!std::getenv("USPH_FINE")) GTEST_SKIP() << "fine resolution runs under the validation_fine label";
+  expect_criterion("dfsph");
 }
 
 // The fine run's lead over the experiment under other settings and at the experiment's own scale (a = 2.25 in,

@@ -11,7 +11,7 @@ TOOL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "too
 with tempfile.TemporaryDirectory() as tmp:
     track = os.path.join(tmp, "dambreak_front_a25.csv")
     with open(track, "w") as f:
-        f.write("# test track\nT,Z\n0.0,0.98\n1.0,1.5\n2.0,2.4\n")
+        f.write("# test track\n# release_delay: 0.1500 (fitted)\nT,Z\n0.0,0.98\n1.0,1.5\n2.0,2.4\n")
     stats = os.path.join(tmp, "stats.csv")
     with open(stats, "w") as f:
         f.write("time,set,count,min_x,min_y,min_z,max_x\n0,column,1,0,0,,0.98\n0.2,column,1,0,0,,1.4\n"
