@@ -95,7 +95,7 @@ def main(argv):
     ax.set_xlim(0, 3.05)
     ax.grid(alpha=0.3)
     ax.legend()
-    ax.set_title("2D dam break, column a x 2a: surge front (dashed: as run; solid: with the fitted release delay)")
+    ax.set_title("2D dam break: surge front (dashed as run, solid shifted by the fitted release delay)", fontsize=10)
     fig.tight_layout()
     base, ext = os.path.splitext(out)
     tmp = f"{base}.tmp{ext}"
