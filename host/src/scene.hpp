@@ -81,6 +81,8 @@ struct SceneSpec {
   double min_dt = 1e-9;
   double cfl = 0.25;
   double max_speed = 0.0;
+  double max_particles = 0.0;  // 0: bounded by the machine's memory only
+  SourcePos fps_pos, max_particles_pos;
   std::array<double, 3> period_min{}, period_length{};
   std::filesystem::path output_dir;
   std::string output_format = "vtk";
@@ -96,6 +98,16 @@ SceneSpec parse_scene(const std::filesystem::path& file);
 // Loads the referenced plugins (adding the scene's plugin_paths to the loader) and checks properties.
 void resolve_scene(SceneSpec& scene, PluginLoader& loader);
 std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene);
+
+// Particles a shape would hold at spacing d, computed without sampling it (an upper bound for hollow boxes with an
+// open top and for spheres); a double, since a typo in the spacing can ask for 10^40.
+double shape_particle_bound(const ShapeSpec& shape, int dimensions, double spacing);
+// "set count, set count; memory about X": what check_particle_budget weighs, for `usph check`.
+std::string particle_budget(const SceneSpec& scene);
+// About how many bytes the engine needs per particle (channels, neighbor lists, rollback copies).
+inline constexpr double bytes_per_particle_estimate = 500.0;
+// The most frames a run may write (end x fps).
+inline constexpr double max_frames = 1.0e6;
 
 // Lattice sampling (exposed for tests): particle centres of a shape at spacing d.
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& shape, int dimensions, double spacing);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -96,6 +97,8 @@ const std::vector<std::string> error_scenes = {
     "track_on_vector_property",      // a track on a vec3 property
     "dfsph_zero_tolerance",          // a DFSPH tolerance of 0 (must be > 0)
     "dfsph_zero_iterations",         // DFSPH max_iterations below 1
+    "max_particles_exceeded",        // more particles than the scene's max_particles, counted before sampling
+    "too_many_frames",               // end x fps above a million frames
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};
@@ -132,7 +135,28 @@ TEST(SceneCheck, ValidSceneExits0AndSummarises) {
   const CommandResult r = run_usph(scenes_dir / "valid", "check gravity_block.yaml");
   EXPECT_EQ(r.status, 0) << r.output;
   // 0.4 x 0.3 m at 0.1 m spacing: 4 x 3 lattice points.
-  EXPECT_EQ(r.output, "gravity_block.yaml: ok: 2D, 12 particles in 1 sets, 1 behaviors, end 0.5 s\n");
+  EXPECT_EQ(r.output, "gravity_block.yaml: ok: 2D, 12 particles in 1 sets, 1 behaviors, end 0.5 s\n"
+                      "  particles per set (hollow boxes with an open top counted whole): block 12; memory about 6 kB "
+                      "(about 500 B per particle)\n");
+}
+
+// A typo in the spacing (10^12 particles, or 10^41) is refused from the counts alone, before anything is allocated:
+// the command answers at once with the set, the count and the memory instead of growing to gigabytes.
+TEST(SceneCheck, ASpacingThatNoMemoryHoldsIsRefusedBeforeSampling) {
+  for (const char* spacing : {"0.0001", "0.01e-12"}) {
+    const fs::path dir = fs::path(testing::TempDir());
+    const std::string name = std::string("huge_") + (spacing[3] == '1' ? "a" : "b") + ".yaml";
+    std::ifstream in(fs::path(USPH_SOURCE_DIR) / "examples" / "scenes" / "dambreak3d_bench.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.replace(text.find("particle_spacing: 0.02"), 22, std::string("particle_spacing: ") + spacing);
+    std::ofstream(dir / name) << text;
+    const CommandResult r = run_usph(dir, "check " + name);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_EQ(r.output.rfind(name + ":17:12: error: set 'cube' would hold ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find(" particles at particle_spacing "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("of memory can hold; raise particle_spacing or shrink the shape\n"), std::string::npos)
+        << r.output;
+  }
 }
 
 TEST(SceneCheck, ShippedExampleScenesAreValid) {
