@@ -6,8 +6,6 @@
 #include <set>
 #include <sstream>
 
-#include <unistd.h>
-
 namespace fs = std::filesystem;
 
 namespace usph::host {
@@ -526,27 +524,6 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
   check_enum_agreement(p, scene);
 }
 
-namespace {
-// Lattice points lo + (i + 1/2) d inside [lo, hi] along one axis (the tolerance keeps exact fits), as sample_shape.
-double axis_points(double lo, double hi, double d) { return std::max(0.0, std::floor((hi - lo) / d + 1e-9)); }
-}  // namespace
-
-double shape_particle_bound(const ShapeSpec& sh, int dims, double d) {
-  double full = 1.0, inner = 1.0;
-  for (int a = 0; a < dims; ++a) {
-    const size_t k = size_t(a);
-    if (sh.kind == ShapeSpec::Kind::sphere) {
-      full *= axis_points(sh.center[k] - sh.radius, sh.center[k] + sh.radius, d);
-      continue;
-    }
-    const double pad = sh.hollow ? sh.layers * d : 0.0;
-    full *= axis_points(sh.min[k] - pad, sh.max[k] + pad, d);
-    // The hollow box's interior points (those strictly inside on every axis) are not sampled.
-    inner *= std::max(0.0, axis_points(sh.min[k] - pad, sh.max[k] + pad, d) - 2.0 * sh.layers);
-  }
-  return sh.kind == ShapeSpec::Kind::box && sh.hollow ? std::max(0.0, full - inner) : full;
-}
-
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
   std::vector<std::array<double, 3>> out;
   std::array<double, 3> lo{}, hi{};
@@ -585,75 +562,6 @@ std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, d
       }
   return out;
 }
-
-namespace {
-
-std::string bytes_text(double b) {
-  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
-  int u = 0;
-  while (b >= 1000.0 && u < 5) b /= 1000.0, ++u;
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3g %s", b, units[u]);
-  return buf;
-}
-
-}  // namespace
-
-std::string particle_budget(const SceneSpec& scene) {
-  std::string out;
-  double total = 0.0;
-  for (const auto& set : scene.sets) {
-    const double n = shape_particle_bound(set.shape, scene.dimensions, scene.spacing);
-    total += n;
-    char b[64];
-    std::snprintf(b, sizeof b, "%s%s %.0f", out.empty() ? "" : ", ", set.name.c_str(), n);
-    out += b;
-  }
-  return out + "; memory about " + bytes_text(total * bytes_per_particle_estimate) + " (about " +
-         std::to_string(int(bytes_per_particle_estimate)) + " B per particle)";
-}
-
-namespace {
-
-double machine_memory() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
-}
-
-// Every set's particle count and the memory it needs, computed before anything is allocated: a scene that needs
-// more than the machine has (or than max_particles) is a scene error naming the set, the count and the memory.
-void check_particle_budget(const SceneSpec& scene) {
-  double total = 0.0;
-  size_t largest = 0;
-  std::vector<double> counts;
-  for (size_t k = 0; k < scene.sets.size(); ++k) {
-    counts.push_back(shape_particle_bound(scene.sets[k].shape, scene.dimensions, scene.spacing));
-    total += counts.back();
-    if (counts.back() > counts[largest]) largest = k;
-  }
-  const double memory = machine_memory();
-  const SetSpec& big = scene.sets[largest];
-  auto at = [&](const SourcePos& sp) {
-    return scene.file.string() + ":" + std::to_string(sp.line) + ":" + std::to_string(sp.column) + ": error: ";
-  };
-  char count[64];
-  std::snprintf(count, sizeof count, "%.4g", counts[largest]);
-  char spacing[32];
-  std::snprintf(spacing, sizeof spacing, "%g", scene.spacing);
-  const std::string what = "set '" + big.name + "' would hold " + count + " particles at particle_spacing " +
-                           spacing + " m (the scene " +
-                           [&] { char b[32]; std::snprintf(b, sizeof b, "%.4g", total); return std::string(b); }() +
-                           ", about " + bytes_text(total * bytes_per_particle_estimate) + " at about " +
-                           std::to_string(int(bytes_per_particle_estimate)) + " B per particle)";
-  if (scene.max_particles > 0.0 && total > scene.max_particles)
-    throw SceneError(at(big.shape.pos) + what + ", more than the scene's max_particles " +
-                     std::to_string((long long)scene.max_particles) + "; raise particle_spacing or max_particles");
-  if (total > 2.0e9 || (memory > 0.0 && total * bytes_per_particle_estimate > 0.8 * memory))
-    throw SceneError(at(big.shape.pos) + what + ", more than this machine's " + bytes_text(memory) +
-                     " of memory can hold; raise particle_spacing or shrink the shape");
-}
-
-}  // namespace
 
 std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   core::SimulationSettings s;

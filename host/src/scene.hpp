@@ -104,6 +104,9 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene);
 double shape_particle_bound(const ShapeSpec& shape, int dimensions, double spacing);
 // "set count, set count; memory about X": what check_particle_budget weighs, for `usph check`.
 std::string particle_budget(const SceneSpec& scene);
+// Throws SceneError (at the largest set's shape) when the scene needs more particles than max_particles, than int32
+// indices address, or than about 80 % of the machine's memory holds (particle_budget.cpp).
+void check_particle_budget(const SceneSpec& scene);
 // About how many bytes the engine needs per particle (channels, neighbor lists, rollback copies).
 inline constexpr double bytes_per_particle_estimate = 500.0;
 // The most frames a run may write (end x fps).
