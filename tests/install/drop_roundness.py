@@ -3,6 +3,8 @@
 Usage: /usr/bin/python3 drop_roundness.py RUN_DIR SPACING   (exit 77 when vtk is missing)
 Per frame: "frame N roundness R", R = the farthest particle centre from the centre of mass over the radius of the
 disc of the drop's area less half a spacing (N d^2 = pi (rho + d/2)^2): 1.25 for a square's corner, 1 for a disc.
+Last line: "one_spacing B", B = 1 + d / rho, the roundness of a disc whose edge is one spacing out: a drop of
+particles cannot be told from a disc closer than that.
 """
 import glob
 import math
@@ -32,6 +34,7 @@ def main(run_dir, spacing):
         farthest = max(math.hypot(p[0] - cx, p[1] - cy) for p in xy)
         disc = math.sqrt(n * spacing * spacing / math.pi) - 0.5 * spacing
         print(f"frame {name[-9:-4]} roundness {farthest / disc:.4f}")
+    print(f"one_spacing {1 + spacing / disc:.4f}")
     return 0
 
 

@@ -102,14 +102,16 @@ run_drop() {
 step "run cohesion_drop.yaml with tension 1 and 0; roundness = farthest particle / radius of the equal-area disc"
 run_drop 1
 run_drop 0
-# The square's corner is at 1.25 (sqrt(pi/2) less the half-spacing); a disc is 1. Eleven frames, 0 to 0.5 s.
-awk -v label="tension 1" 'NR == 1 && $4 < 1.2 { print "FAIL: " label ": the drop does not start square (" $4 ")"; bad = 1 }
-  { last = $4; n++ } END {
-    printf "%s: roundness %.4f at t = 0, %.4f at t = 0.5 s\n", label, first, last
+# The square's corner is at 1.25 (sqrt(pi/2) less the half-spacing), a disc at 1; a drop of particles is round when
+# its farthest particle is within one spacing of the disc (the script's last line). Eleven frames, 0 to 0.5 s.
+awk -v label="tension 1" '$1 == "one_spacing" { bound = $2; next }
+  NR == 1 && $4 < 1.2 { print "FAIL: " label ": the drop does not start square (" $4 ")"; bad = 1 }
+  NR == 1 { first = $4 } { last = $4; n++ } END {
+    printf "%s: roundness %.4f at t = 0, %.4f at t = 0.5 s (round within one spacing: %.4f)\n", label, first, last, bound
     if (n != 11) { print "FAIL: expected 11 frames, got " n; exit 1 }
-    if (last > 1.05) { print "FAIL: " label ": the drop is not round at t = 0.5 s (" last " > 1.05)"; exit 1 }
-    if (bad) exit 1 } NR == 1 { first = $4 }' "$work/round_1.txt" || fail "the drop with tension did not round up"
-awk -v label="tension 0" '{ last = $4 } END {
+    if (last > bound || last < 2 - bound) { print "FAIL: " label ": the drop is not round at t = 0.5 s (" last ")"; exit 1 }
+    if (bad) exit 1 }' "$work/round_1.txt" || fail "the drop with tension did not round up"
+awk -v label="tension 0" '$1 == "frame" { last = $4 } END {
     printf "%s: roundness %.4f at t = 0.5 s\n", label, last
     if (last < 1.2) { print "FAIL: " label ": the drop rounded without surface tension (" last " < 1.2)"; exit 1 } }' \
   "$work/round_0.txt" || fail "the drop without tension did not stay square"
