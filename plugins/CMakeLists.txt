@@ -1,3 +1,4 @@
 # Behavior plugins shipped with usph: each folder builds one .so into the plugin directory.
 add_subdirectory(gravity)
 add_subdirectory(fluid)
+add_subdirectory(heat)

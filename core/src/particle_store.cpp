@@ -165,7 +165,7 @@ void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32
 
 const std::vector<std::string>& builtin_channel_names() {
   static const std::vector<std::string> names = {"position", "velocity", "acceleration", "mass",     "density",
-                                                 "pressure", "rest_density", "set_index",  "global_id"};
+                                                 "pressure", "rest_density", "set_index",  "global_id", "pinned"};
   return names;
 }
 
@@ -208,6 +208,8 @@ ParticleStore::ParticleStore() {
                          "kg/m^3", ChannelType::real, 1, std::nan(""));
   set_index = builtin("set_index", "index of the particle's set in the scene", "1", ChannelType::int32, 1);
   global_id = builtin("global_id", "stable particle id, unchanged by sorting", "1", ChannelType::int64, 1);
+  pinned = builtin("pinned", "1: the host keeps the particle in place (zero velocity) yet it takes part in every pair sum",
+                   "1", ChannelType::int32, 1);
 }
 
 ChannelId ParticleStore::add_channel(const ChannelSpec& spec) {

@@ -94,16 +94,26 @@ void Simulation::set_property_track(int instance, uint32_t property, Track track
 
 void Simulation::add_particles(int set, const std::vector<std::array<double, 3>>& positions,
                                const std::array<double, 3>& velocity) {
+  add_particles(set, positions, std::vector<std::array<double, 3>>(positions.size(), velocity), {});
+}
+
+void Simulation::add_particles(int set, const std::vector<std::array<double, 3>>& positions,
+                               const std::vector<std::array<double, 3>>& velocities,
+                               const std::vector<uint8_t>& pinned) {
   if (setup_done_) throw std::logic_error("add_particles after setup");
+  if (velocities.size() != positions.size() || (!pinned.empty() && pinned.size() != positions.size()))
+    throw std::invalid_argument("add_particles: one velocity (and pin flag) per particle");
   const int32_t first = store_.append(int32_t(positions.size()));
   for (size_t k = 0; k < positions.size(); ++k) {
     const size_t i = size_t(first) + k;
+    const bool pin = !pinned.empty() && pinned[k];
     for (int a = 0; a < 3; ++a) {
       store_.x(a)[i] = a < settings_.dimensions ? positions[k][size_t(a)] : 0.0;
-      store_.v(a)[i] = a < settings_.dimensions ? velocity[size_t(a)] : 0.0;
+      store_.v(a)[i] = a < settings_.dimensions && !pin ? velocities[k][size_t(a)] : 0.0;
     }
     store_.sets()[i] = set;
     store_.ids()[i] = next_global_id_++;
+    store_.pins()[i] = pin ? 1 : 0;
   }
   sets_.at(size_t(set)).count += int32_t(positions.size());
 }

@@ -397,7 +397,8 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   saved_v_.resize(size_t(n) * 3);
   const double pmin[3] = {settings_.period_min[0], settings_.period_min[1], settings_.period_min[2]};
   const double plen[3] = {settings_.period_length[0], settings_.period_length[1], settings_.period_length[2]};
-  // Symplectic Euler: v += dt a, then x += dt v, for every particle of a non-boundary set.
+  const int32_t* pinned = store_.pins();
+  // Symplectic Euler: v += dt a, then x += dt v, for every unpinned particle of a non-boundary set.
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
     for (int a = 0; a < 3; ++a)
       for (int32_t i = r.begin(); i < r.end(); ++i) {
@@ -406,7 +407,7 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
       }
     for (int a = 0; a < dims; ++a)
       for (int32_t i = r.begin(); i < r.end(); ++i) {
-        if (set_is_boundary_[size_t(set_of[i])]) continue;
+        if (set_is_boundary_[size_t(set_of[i])] || pinned[i]) continue;
         v[a][i] += dt * acc[a][i];
         x[a][i] += dt * v[a][i];
         if (plen[a] > 0.0) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
@@ -414,6 +415,16 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   });
   if (checking_) check_outputs(nullptr, -1, USPH_STAGE_INTEGRATE, 0, n);
   run_stage(USPH_STAGE_INTEGRATE);
+  // Pins hold whatever the integrate hooks did (a solver's position correction).
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
+    for (int32_t i = r.begin(); i < r.end(); ++i) {
+      if (!pinned[i]) continue;
+      for (int a = 0; a < 3; ++a) {
+        x[a][i] = saved_x_[size_t(a) * size_t(n) + size_t(i)];
+        v[a][i] = 0.0;
+      }
+    }
+  });
   // A step is bad when state is non-finite or a particle would cross more than the support radius per step.
   double limit2 = support() * support() / (dt * dt);
   if (settings_.max_speed > 0.0) limit2 = std::min(limit2, settings_.max_speed * settings_.max_speed);

@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "expression.hpp"
 #include "plugin_loader.hpp"
 #include "usph/core/simulation.hpp"
 
@@ -47,12 +48,27 @@ struct BehaviorUse {
   SourcePos pos;
 };
 
+// A set's initial velocity: a constant, or one expression per axis in the particle's initial x, y, z (m).
+struct VelocitySpec {
+  std::array<double, 3> constant{};
+  std::vector<Expression> expressions;  // empty: the constant
+  SourcePos pos;
+};
+
+// `pinned: true` (the whole set) or `pinned: {box: {min, max}}` (the set's particles inside the box, bounds included).
+struct PinSpec {
+  bool region = false;
+  std::array<double, 3> min{}, max{};
+  SourcePos pos;
+};
+
 struct SetSpec {
   std::string name;
   ShapeSpec shape;
   bool boundary = false;
   double density = 1000.0;
-  std::array<double, 3> velocity{};
+  VelocitySpec velocity;
+  std::optional<PinSpec> pinned;
   std::vector<BehaviorUse> behaviors;
   std::optional<std::vector<std::string>> interacts_with;
   std::vector<SourcePos> interacts_with_pos;
@@ -111,6 +127,13 @@ void check_particle_budget(const SceneSpec& scene);
 inline constexpr double bytes_per_particle_estimate = 500.0;
 // The most frames a run may write (end x fps).
 inline constexpr double max_frames = 1.0e6;
+
+// Each particle's initial velocity (from the set's constant or expressions) and pin flag (set_motion.cpp): a
+// non-finite velocity or a pinned region that holds no particle is a SceneError at the key.
+std::vector<std::array<double, 3>> initial_velocities(const SceneSpec& scene, const SetSpec& set,
+                                                      const std::vector<std::array<double, 3>>& points);
+std::vector<uint8_t> pin_flags(const SceneSpec& scene, const SetSpec& set,
+                               const std::vector<std::array<double, 3>>& points);
 
 // Lattice sampling (exposed for tests): particle centres of a shape at spacing d.
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& shape, int dimensions, double spacing);

@@ -60,7 +60,7 @@ TEST(PluginCli, ChannelNamedLikeABuiltinIsRefusedWithExitCode2) {
   const std::string expected =
       "scene.yaml:8:18: error: behavior 'drop' (plugin 'abi_builtin_channel'): " + fixtures +
       "/abi_fx_builtin_channel.so: behavior 0 'abi_builtin_channel': channel 'density' is a built-in channel of the "
-      "host (position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id), which "
+      "host (position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id, pinned), which "
       "a behavior reads and writes through usph_pass_context; give the behavior's own channel a name of its own "
       "(prefix it with the behavior id)\n";
   expect_check_and_run_refuse(dir, expected);
@@ -138,7 +138,7 @@ TEST(PluginCli, PluginsListsBuiltinsChannelsAndPasses) {
   const CommandResult r = run_in(fixtures, "plugins --json");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"builtin_channels\": [\"position\", \"velocity\", \"acceleration\", \"mass\", \"density\", "
-                          "\"pressure\", \"rest_density\", \"set_index\", \"global_id\"]"),
+                          "\"pressure\", \"rest_density\", \"set_index\", \"global_id\", \"pinned\"]"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("{\"name\": \"fluid_volume\", \"type\": \"real\", \"components\": 1, \"flags\": "

@@ -99,6 +99,11 @@ const std::vector<std::string> error_scenes = {
     "dfsph_zero_iterations",         // DFSPH max_iterations below 1
     "max_particles_exceeded",        // more particles than the scene's max_particles, counted before sampling
     "too_many_frames",               // end x fps above a million frames
+    "pinned_box_holds_no_particle",  // a pinned region outside the set's shape
+    "velocity_expression_unknown_name",  // a bad token in a quoted expression: the column points at it
+    "velocity_expression_z_in_2d",   // z in a 2D scene's velocity expression
+    "velocity_expression_not_finite",  // sqrt of a negative number at some particle
+    "heat_capacity_zero",            // heat_capacity must be > 0
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

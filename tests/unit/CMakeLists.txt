@@ -6,6 +6,7 @@ usph_add_gtest(test_integrator LABEL unit SOURCES test_integrator.cpp LIBS usph_
 usph_add_gtest(test_timeline LABEL unit SOURCES test_timeline.cpp LIBS usph_core)
 usph_add_gtest(test_blending LABEL unit SOURCES test_blending.cpp LIBS usph_core)
 usph_add_gtest(test_sdk_helpers LABEL unit SOURCES test_sdk_helpers.cpp LIBS usph_sdk)
+usph_add_gtest(test_expression LABEL unit SOURCES test_expression.cpp LIBS usph_host)
 
 # Typed handles: each mistake must stop compilation with the function name that says what is wrong.
 foreach(case property_name_not_in_table:no_property_of_this_name_in_the_table

@@ -81,3 +81,35 @@ TEST(Integrator, StopsWithDiagnosticBelowTheDtFloor) {
                  "min_dt 1e-09 s");
   }
 }
+
+// A pinned particle keeps its position and zero velocity under gravity (and whatever velocity it was given), while
+// an unpinned one of the same set falls with its own initial velocity.
+TEST(Integrator, PinnedParticleStaysWhileItsNeighborFalls) {
+  SimulationSettings s;
+  s.dimensions = 3;
+  s.spacing = 1.0;
+  s.max_dt = 0.01;
+  Simulation sim(s);
+  const int set = sim.add_set("clamped", false);
+  const int acc = sim.add_behavior(&toy::accel, "toy");
+  sim.use(set, sim.add_instance("gravity", acc, {{0.0, -9.81, 0.0}}));
+  sim.add_particles(set, {{0.0, 10.0, 0.0}, {5.0, 10.0, 0.0}}, {{1.0, 2.0, 3.0}, {0.5, 0.0, 0.0}}, {1, 0});
+  sim.setup();
+  sim.advance_to(0.5);
+  const ParticleStore& ps = sim.particles();
+  for (int32_t i = 0; i < 2; ++i) {
+    const bool pinned = ps.pins()[i] != 0;
+    const double x0 = pinned ? 0.0 : 5.0;
+    EXPECT_EQ(pinned, ps.ids()[i] == 0);
+    if (pinned) {
+      EXPECT_EQ(ps.x(0)[i], x0);
+      EXPECT_EQ(ps.x(1)[i], 10.0);
+      EXPECT_EQ(ps.v(0)[i], 0.0);
+      EXPECT_EQ(ps.v(1)[i], 0.0);
+      EXPECT_EQ(ps.v(2)[i], 0.0);
+    } else {
+      EXPECT_NEAR(ps.x(0)[i], x0 + 0.5 * 0.5, 1e-12);
+      EXPECT_NEAR(ps.v(1)[i], -9.81 * 0.5, 1e-12);
+    }
+  }
+}

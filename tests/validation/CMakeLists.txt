@@ -1,19 +1,20 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph)
+foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USPH_REFDATA_DIR="${USPH_REFDATA_DIR}" USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}")
-  add_dependencies(test_${t} fluid gravity)
+  add_dependencies(test_${t} fluid gravity heat)
 endforeach()
 add_test(NAME validation_hydrostatic_coarse COMMAND test_hydrostatic --gtest_filter=Hydrostatic.*)
 add_test(NAME validation_dambreak_coarse COMMAND test_dambreak --gtest_filter=DamBreak.*)
 add_test(NAME validation_timeline_coarse COMMAND test_timeline_scenes --gtest_filter=LayeredFluids.*:WaterToHoney.*)
 add_test(NAME validation_fluid_parameters COMMAND test_fluid_parameters)
 add_test(NAME validation_dfsph_coarse COMMAND test_dfsph)
+add_test(NAME validation_heat COMMAND test_heat)
 set_tests_properties(validation_hydrostatic_coarse validation_dambreak_coarse validation_timeline_coarse
-  validation_fluid_parameters validation_dfsph_coarse PROPERTIES
+  validation_fluid_parameters validation_dfsph_coarse validation_heat PROPERTIES
   LABELS validation TIMEOUT 600)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_dambreak_fine COMMAND test_dambreak --gtest_filter=DamBreakFine.*)

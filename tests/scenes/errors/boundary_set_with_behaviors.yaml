@@ -1,4 +1,4 @@
-# expect: boundary_set_with_behaviors.yaml:12:16: error: boundary set 'wall' is static and takes no behaviors
+# expect: boundary_set_with_behaviors.yaml:12:16: error: boundary set 'wall' is static and takes no behaviors (a wall that carries a behavior, such as heat, is a set with pinned: true)
 scene:
   dimensions: 2
   end: 1

@@ -1,4 +1,4 @@
-# expect: wrong_type_vector.yaml:9:15: error: expected a sequence of 2 numbers for 'velocity', got '3'
+# expect: wrong_type_vector.yaml:9:15: error: expected [vx, vy] in m/s or {expression: [...]} for 'velocity', got '3'
 scene:
   dimensions: 2
   end: 1

@@ -94,7 +94,7 @@ class Channel {
 using ChannelId = int32_t;
 
 // The host's built-in channels, which a behavior reads and writes through usph_pass_context and may not
-// redeclare: position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id.
+// redeclare: position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id, pinned.
 const std::vector<std::string>& builtin_channel_names();
 // Why `name` cannot be a behavior's own channel ("" when it can): a built-in, or a dotted name the host makes
 // for blended weights and properties (weight.fluid, fluid.viscosity).
@@ -118,7 +118,7 @@ class ParticleStore {
   void permute(std::span<const int32_t> new_to_old);
 
   // Built-in channels.
-  ChannelId position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id;
+  ChannelId position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id, pinned;
 
   double* x(int axis) { return channel(position).reals(uint32_t(axis)); }
   double* v(int axis) { return channel(velocity).reals(uint32_t(axis)); }
@@ -129,6 +129,8 @@ class ParticleStore {
   const int32_t* sets() const { return channel(set_index).ints(); }
   int64_t* ids() { return channel(global_id).longs(); }
   const int64_t* ids() const { return channel(global_id).longs(); }
+  int32_t* pins() { return channel(pinned).ints(); }
+  const int32_t* pins() const { return channel(pinned).ints(); }
 
  private:
   std::vector<Channel> channels_;

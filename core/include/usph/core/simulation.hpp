@@ -105,6 +105,10 @@ class Simulation {
   // Appends particles to a set; global ids follow the order of the calls.
   void add_particles(int set, const std::vector<std::array<double, 3>>& positions,
                      const std::array<double, 3>& velocity = {0.0, 0.0, 0.0});
+  // The same with a velocity per particle (as many as positions) and pins (empty, or one flag per particle: a
+  // pinned particle keeps its position and zero velocity through every step, yet takes part in every pair sum).
+  void add_particles(int set, const std::vector<std::array<double, 3>>& positions,
+                     const std::vector<std::array<double, 3>>& velocities, const std::vector<uint8_t>& pinned);
   // Whether set a's particles see set b's as neighbors (default: every pair).
   void set_interaction(int a, int b, bool allow);
   // Receives plugin reports and warnings (level = USPH_LOG_*). Called from worker threads, serialised.
