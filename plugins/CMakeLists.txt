@@ -2,3 +2,4 @@
 add_subdirectory(gravity)
 add_subdirectory(fluid)
 add_subdirectory(heat)
+add_subdirectory(elastic)

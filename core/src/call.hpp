@@ -36,7 +36,8 @@ struct Simulation::Call {
   bool per_particle = false;        // a track is driven by a channel: blend per particle
   std::vector<uint8_t> set_potential;  // per set: could carry weight
   std::vector<uint8_t> property_dynamic;  // per property: keyframed or differing between instances/sets
-  bool has_pair = false;
+  bool has_pair = false;     // a pair pass after setup: the host builds neighbor lists every step
+  bool setup_lists = false;  // a pair pass or a hook in setup, which sees every particle's list
   bool has_cluster = false;
   int rest_density_property = -1;
   std::vector<double> set_weight;                          // per set, summed over instances, clamped to 1

@@ -64,9 +64,12 @@ int Simulation::add_behavior(const usph_behavior_desc* desc, const std::string& 
   c->desc = desc;
   c->source = source;
   for (uint32_t p = 0; p < desc->pass_count; ++p) {
-    if (desc->passes[p].kind == USPH_PASS_PAIR) c->has_pair = true;
+    // Only pair passes after setup make the host build lists every step; setup has every particle's list anyway.
+    if (desc->passes[p].kind == USPH_PASS_PAIR && desc->passes[p].stage != USPH_STAGE_SETUP) c->has_pair = true;
+    if (desc->passes[p].kind == USPH_PASS_PAIR && desc->passes[p].stage == USPH_STAGE_SETUP) c->setup_lists = true;
     if (desc->passes[p].kind == USPH_PASS_CLUSTER) c->has_cluster = true;
   }
+  if (desc->stage_hook && (desc->hook_stages & 1u << USPH_STAGE_SETUP)) c->setup_lists = true;
   for (uint32_t k = 0; k < desc->property_count; ++k)
     if (std::string(desc->properties[k].name) == "rest_density") c->rest_density_property = int(k);
   calls_.push_back(std::move(c));
@@ -212,10 +215,13 @@ void Simulation::setup() {
     mask_.set(a, b, false);
     setup_mask_.set(a, b, false);
   }
-  bool any_pair = false;
-  for (auto& cp : calls_) any_pair |= cp->potentially_active && cp->has_pair;
+  bool any_pair = false, any_setup_lists = false;
+  for (auto& cp : calls_) {
+    any_pair |= cp->potentially_active && cp->has_pair;
+    any_setup_lists |= cp->potentially_active && cp->setup_lists;
+  }
   needs_neighbors_ = needs_neighbors_ && any_pair;
-  if (any_pair) {
+  if (any_pair || any_setup_lists) {
     GridSettings gs;
     gs.dimensions = settings_.dimensions;
     gs.support = support();
@@ -247,6 +253,8 @@ void Simulation::setup() {
   run_stage(USPH_STAGE_SETUP);
   compute_initial_state();
   setup_done_ = true;
+  // Without per-step lists, the setup lists go out of view (pair-pass contract item 3: outside setup, empty).
+  refresh_views();
 }
 
 void Simulation::compute_initial_state() {

@@ -82,7 +82,7 @@ void Simulation::refresh_views() {
     x.global_id = store_.ids();
     x.set_is_boundary = set_is_boundary_.data();
     x.set_count = int32_t(sets_.size());
-    if (grid_ && !grid_->offsets().empty()) {
+    if (grid_ && !grid_->offsets().empty() && (needs_neighbors_ || !setup_done_)) {
       x.neighbor_offsets = grid_->offsets().data();
       x.neighbors = grid_->neighbors().data();
     }

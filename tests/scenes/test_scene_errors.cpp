@@ -104,6 +104,8 @@ const std::vector<std::string> error_scenes = {
     "velocity_expression_z_in_2d",   // z in a 2D scene's velocity expression
     "velocity_expression_not_finite",  // sqrt of a negative number at some particle
     "heat_capacity_zero",            // heat_capacity must be > 0
+    "elastic_poisson_ratio_half",    // nu = 0.5 (incompressible) is outside [0, 0.499]
+    "elastic_youngs_modulus_zero",   // E must be > 0
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

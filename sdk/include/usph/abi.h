@@ -33,8 +33,9 @@
  *     that i's set interacts with (the scene's interacts_with), whatever their behaviors or weights. The order is
  *     deterministic (the same for any thread count). The grid measures distances on shifted copies, so a term
  *     that needs r < H exactly tests it again.
- *  3. Who has a list. Outside setup, particles of non-boundary sets that carry a behavior with a pair pass; every
- *     other particle (boundaries included) has an empty list. In the setup stage every particle has its list.
+ *  3. Who has a list. Outside setup, particles of non-boundary sets that carry a behavior with a pair pass outside
+ *     setup; every other particle (boundaries included) has an empty list, and neighbor_offsets is NULL when no
+ *     behavior has such a pass. In the setup stage (its passes and its hook) every particle has its list.
  *  4. Lifetime. Lists and particle indices are fixed from the begin stage to the end stage of a step; the host
  *     sorts particles between steps. Never keep a raw index across steps: keep a particle-index channel, which
  *     the host remaps on every permutation.

@@ -1,0 +1,77 @@
+// elastic: the descriptor, the begin-stage hook (rest_shape.cpp) and the time-step limit. The method is in
+// corotated.cpp and plasticity.cpp; README.md has the equations, parameters and failure modes.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "elastic.hpp"
+
+namespace usph_elastic {
+namespace {
+
+// Setup captures the first rest neighborhoods from the setup lists; begin handles later transitions.
+void rest_shape_hook(const usph_pass_context& ctx, uint32_t) { update_rest_shape(ctx); }
+
+// Explicit limits: dt <= courant h / c with the P-wave speed c = sqrt((lambda + 2 mu) / rho) = sqrt((K + 4G/3) / rho),
+// and, with Kelvin-Voigt damping (a viscosity tau c^2), dt <= 0.125 h^2 / (tau c^2) as for a fluid's viscosity.
+double max_dt(const usph_pass_context& ctx) {
+  const double h = 0.5 * ctx.support;
+  double dt = std::numeric_limits<double>::infinity();
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    if (usph::sdk::weight(ctx, i) == 0.0) continue;
+    const Lame m = lame(ctx, i);
+    const double c2 = (m.lambda + 2.0 * m.mu) / usph::sdk::get(ctx, rest_density, i);
+    dt = std::min(dt, ctx.courant * h / std::sqrt(c2));
+    if (const double tau = usph::sdk::get(ctx, damping, i); tau > 0.0) dt = std::min(dt, 0.125 * h * h / (tau * c2));
+  }
+  return dt;
+}
+
+usph_status create(const usph_instance_info*, void** out) {
+  try {
+    *out = new Instance();
+    return USPH_OK;
+  } catch (...) {
+    return USPH_OUT_OF_MEMORY;
+  }
+}
+
+void destroy(void* instance) { delete static_cast<Instance*>(instance); }
+
+constexpr usph_pass_desc passes[] = {
+    // Particle passes: they sum over bonds, not over neighbor lists, so a scene of solids pays for no lists.
+    usph::sdk::pass("deformation", USPH_PASS_PARTICLE, USPH_STAGE_DENSITY, &usph::sdk::kernel<&deformation_pass>),
+    usph::sdk::pass("elastic_forces", USPH_PASS_PARTICLE, USPH_STAGE_FORCES, &usph::sdk::kernel<&force_pass>),
+    usph::sdk::pass("plastic_flow", USPH_PASS_PARTICLE, USPH_STAGE_END, &usph::sdk::kernel<&plastic_flow_pass>),
+};
+
+constexpr usph_behavior_desc make_elastic() {
+  usph_behavior_desc d = usph::sdk::behavior(
+      "elastic", "1.0.0",
+      "Corotated SPH elasticity (Becker, Ihmsen & Teschner 2009) over a rest neighborhood captured when the elastic "
+      "weight rises above 0 and dropped when it falls to 0 (Lenaerts & Dutre 2009), total-Lagrangian with the "
+      "corrected kernel gradient (Bonet & Lok 1999): F = sum V0_j x_ij (L grad W0)^T, F = R S, "
+      "sigma = 2 mu eps + lambda tr(eps) I on eps = S - I - eps_p, P = R sigma, f_i = sum w_ij V0_i V0_j "
+      "(P_i L_i grad W0_ij - P_j L_j grad W0_ji); hourglass control after Ganzenmueller 2015 (eq. 24); von Mises "
+      "plasticity after Mueller et al. 2004; optional Kelvin-Voigt damping. dt <= courant h / c, "
+      "c = sqrt((K + 4G/3)/rho). Failure modes: contact with other bodies and walls is not handled; "
+      "large tension with few bonds per particle shows zero-energy modes unless hourglass_control is raised.",
+      properties, channels, passes);
+  d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN;
+  d.stage_hook = &usph::sdk::hook<&rest_shape_hook>;
+  d.max_dt = &usph::sdk::max_dt<&max_dt>;
+  d.create = &create;
+  d.destroy = &destroy;
+  return d;
+}
+
+constexpr usph_behavior_desc elastic = make_elastic();
+const usph_behavior_desc* const behaviors[] = {&elastic};
+constexpr usph_library_desc library = usph::sdk::library("usph-elastic", "1.0.0", behaviors);
+
+}  // namespace
+}  // namespace usph_elastic
+
+const usph_library_desc* usph_elastic_entry(uint32_t, uint32_t, const usph_host_api*) { return &usph_elastic::library; }
+USPH_PLUGIN_ENTRY(usph_elastic_entry)
+USPH_ADVERTISE_BEHAVIOR(usph_elastic_entry, elastic)

@@ -1,0 +1,181 @@
+// The rest neighborhood as it comes and goes (Lenaerts & Dutre 2009, sec. 4; Solenthaler et al. 2007; Keiser et al.
+// 2005): a particle whose elastic weight rises above 0 captures bonds to its current neighbors that are solid or
+// becoming solid, with the current shape as rest shape, so there is no force jump; one whose weight falls to 0 drops
+// its bonds, and its partners drop their bond to it. Bonds are symmetric (each is stored on both particles, with
+// both rest vectors), so the pair force conserves momentum. A bond added to a particle that is solid already gets
+// its rest vector in that particle's rotated frame, R^T (x_j - x_i), so re-solidifying against a turned body adds
+// no stress. Runs serially in the begin-stage hook, only on steps where some particle changes state.
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "elastic.hpp"
+
+namespace usph_elastic {
+namespace {
+
+// Fewer bonds than D + 1 (a lattice corner has them) and the corrected gradient is ill-posed: the particle stays fluid and tries again next step.
+constexpr int min_bonds(int D) { return D + 1; }
+
+enum Change : int8_t { keep = 0, dropping = -1, capturing = 1 };
+
+struct Entry {
+  int32_t partner;
+  double own[3], other[3];  // X_ij in the owner's frame, X_ji in the partner's
+};
+
+// Neighbors j of a capturing particle i that it may bond to: within the support, carrying elastic weight, and solid
+// (staying so) or capturing too.
+template <class F>
+void each_candidate(const usph_pass_context& ctx, const std::vector<int8_t>& change, int32_t i, F&& f) {
+  const int32_t* solid = usph::sdk::data(ctx, state);
+  for (int32_t n = ctx.neighbor_offsets[i]; n < ctx.neighbor_offsets[i + 1]; ++n) {
+    const int32_t j = ctx.neighbors[n];
+    double r2 = 0.0;
+    for (uint32_t a = 0; a < ctx.dimensions; ++a) r2 += usph::sdk::delta(ctx, int(a), i, j) * usph::sdk::delta(ctx, int(a), i, j);
+    if (r2 >= ctx.support * ctx.support || usph::sdk::weight(ctx, j) == 0.0) continue;
+    if ((solid[j] && change[size_t(j)] != dropping) || change[size_t(j)] == capturing) f(j);
+  }
+}
+
+// Withdraws capture from particles with too few candidates until every remaining one has enough.
+void settle_captures(const usph_pass_context& ctx, std::vector<int8_t>& change) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int32_t i = 0; i < ctx.particle_count; ++i) {
+      if (change[size_t(i)] != capturing) continue;
+      int count = 0;
+      each_candidate(ctx, change, i, [&](int32_t) { ++count; });
+      if (count < min_bonds(int(ctx.dimensions))) change[size_t(i)] = keep, changed = true;
+    }
+  }
+}
+
+// The rotation each particle's new bonds are expressed in: identity for a fresh solid, R of F for a solid one.
+template <int D>
+Mat<D> frame_of(const usph_pass_context& ctx, const std::vector<int8_t>& change, int32_t i) {
+  const auto B = usph::sdk::data(ctx, bonds);
+  if (change[size_t(i)] == capturing || B.count(i) == 0) return Mat<D>::Identity();
+  return rotation_of<D>(deformation_gradient<D>(ctx, i));
+}
+
+template <int D>
+std::vector<std::vector<Entry>> new_entries(const usph_pass_context& ctx, const std::vector<int8_t>& change) {
+  std::vector<std::pair<int32_t, int32_t>> edges;
+  for (int32_t i = 0; i < ctx.particle_count; ++i)
+    if (change[size_t(i)] == capturing)
+      each_candidate(ctx, change, i, [&](int32_t j) { edges.emplace_back(std::min(i, j), std::max(i, j)); });
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::vector<Entry>> added(size_t(ctx.particle_count));
+  for (const auto& [a, b] : edges) {
+    const Vec<D> ab = frame_of<D>(ctx, change, a).transpose() * current_offset<D>(ctx, a, b);
+    const Vec<D> ba = frame_of<D>(ctx, change, b).transpose() * current_offset<D>(ctx, b, a);
+    Entry ea{b, {}, {}}, eb{a, {}, {}};
+    for (int c = 0; c < D; ++c) ea.own[c] = eb.other[c] = ab(c), ea.other[c] = eb.own[c] = ba(c);
+    added[size_t(a)].push_back(ea);
+    added[size_t(b)].push_back(eb);
+  }
+  return added;
+}
+
+// Rewrites both ragged channels: surviving old bonds, then the new ones. Returns which particles' lists changed.
+std::vector<uint8_t> rebuild(const usph_pass_context& ctx, const std::vector<int8_t>& change,
+                             const std::vector<std::vector<Entry>>& added) {
+  const int32_t n = ctx.particle_count;
+  const auto B = usph::sdk::data(ctx, bonds);
+  const auto X = usph::sdk::data(ctx, rest);
+  std::vector<Entry> old;
+  std::vector<int32_t> old_offsets(B.offsets, B.offsets + n + 1);
+  old.reserve(size_t(old_offsets.back()));
+  for (int32_t e = 0; e < old_offsets.back(); ++e) {
+    Entry en{B.at()[e], {}, {}};
+    for (int c = 0; c < 3; ++c) en.own[c] = X.at(uint32_t(c))[e], en.other[c] = X.at(uint32_t(c + 3))[e];
+    old.push_back(en);
+  }
+  std::vector<uint8_t> touched(size_t(n), 0);
+  std::vector<int32_t> counts(size_t(n), 0);
+  auto survives = [&](int32_t i, const Entry& en) {
+    return change[size_t(i)] != dropping && change[size_t(en.partner)] != dropping;
+  };
+  for (int32_t i = 0; i < n; ++i) {
+    for (int32_t e = old_offsets[size_t(i)]; e < old_offsets[size_t(i) + 1]; ++e) {
+      if (survives(i, old[size_t(e)])) ++counts[size_t(i)];
+      else touched[size_t(i)] = 1;
+    }
+    counts[size_t(i)] += int32_t(added[size_t(i)].size());
+    if (!added[size_t(i)].empty()) touched[size_t(i)] = 1;
+  }
+  for (uint32_t ch : {bonds.index, rest.index, bond_gradient.index})
+    if (ctx.host->ragged_resize(ctx.host_context, ch, counts.data()) != USPH_OK)
+      throw std::runtime_error("elastic: the host refused to resize the rest-neighborhood channels");
+  const auto NB = usph::sdk::data(ctx, bonds);
+  const auto NX = usph::sdk::data(ctx, rest);
+  for (int32_t i = 0; i < n; ++i) {
+    int32_t out = NB.begin(i);
+    auto put = [&](const Entry& en) {
+      NB.at()[out] = en.partner;
+      for (int c = 0; c < 3; ++c) NX.at(uint32_t(c))[out] = en.own[c], NX.at(uint32_t(c + 3))[out] = en.other[c];
+      ++out;
+    };
+    for (int32_t e = old_offsets[size_t(i)]; e < old_offsets[size_t(i) + 1]; ++e)
+      if (survives(i, old[size_t(e)])) put(old[size_t(e)]);
+    for (const Entry& en : added[size_t(i)]) put(en);
+  }
+  return touched;
+}
+
+template <int D>
+void transition(const usph_pass_context& ctx, std::vector<int8_t>& change) {
+  settle_captures(ctx, change);
+  const auto added = new_entries<D>(ctx, change);
+  const std::vector<uint8_t> touched = rebuild(ctx, change, added);
+  int32_t* solid = usph::sdk::data(ctx, state);
+  double* V0 = usph::sdk::data(ctx, volume);
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    if (change[size_t(i)] == keep) continue;
+    solid[i] = change[size_t(i)] == capturing ? 1 : 0;
+    V0[i] = solid[i] ? ctx.mass[i] / usph::sdk::get(ctx, rest_density, i) : 0.0;
+    for (uint32_t c = 0; c < 9; ++c) usph::sdk::data(ctx, plastic, c)[i] = 0.0;
+  }
+  const usph::kernels::Kernel k = usph::sdk::kernel_of(ctx);
+  for (int32_t i = 0; i < ctx.particle_count; ++i)
+    if (touched[size_t(i)] && solid[i]) store<D>(ctx, correction, i, correction_matrix<D>(ctx, k, i));
+  cache_bond_gradients<D>(ctx, k);
+}
+
+void warn_no_lists(const usph_pass_context& ctx) {
+  auto* inst = static_cast<Instance*>(ctx.instance);
+  if (inst->warned_no_lists) return;
+  inst->warned_no_lists = true;
+  usph::sdk::report(ctx, USPH_LOG_WARNING,
+                    "a particle's elastic weight rose above 0 after setup, but its set has no neighbor lists to "
+                    "capture a rest shape from (no behavior with a pair pass, such as fluid or heat, is active on "
+                    "it): it stays without elastic forces until one is");
+}
+
+}  // namespace
+
+void update_rest_shape(const usph_pass_context& ctx) {
+  const int32_t* solid = usph::sdk::data(ctx, state);
+  std::vector<int8_t> change;
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    const bool want = usph::sdk::weight(ctx, i) > 0.0;
+    if (bool(solid[i]) == want) continue;
+    if (change.empty()) change.assign(size_t(ctx.particle_count), keep);
+    change[size_t(i)] = want ? capturing : dropping;
+  }
+  if (change.empty()) return;
+  if (!ctx.neighbor_offsets) {
+    // No lists this step: only drops can proceed; captures wait for a step with lists.
+    bool warned = false;
+    for (auto& c : change)
+      if (c == capturing) c = keep, warned = true;
+    if (warned) warn_no_lists(ctx);
+  }
+  if (ctx.dimensions == 2) transition<2>(ctx, change);
+  else transition<3>(ctx, change);
+}
+
+}  // namespace usph_elastic
