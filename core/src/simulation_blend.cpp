@@ -274,4 +274,12 @@ std::string Simulation::describe_timeline() const {
   return os.str();
 }
 
+const char* Simulation::behavior_id(int call) const { return calls_.at(size_t(call))->desc->id; }
+
+double Simulation::weight_of(int call, int32_t i) const {
+  const Call& c = *calls_.at(size_t(call));
+  if (!c.active) return 0.0;
+  return c.weight_channel >= 0 ? store_.channel(c.weight_channel).reals()[i] : c.uniform_weight;
+}
+
 }  // namespace usph::core

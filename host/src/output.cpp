@@ -40,7 +40,13 @@ FrameWriter::FrameWriter(fs::path dir, bool vtk) : dir_(std::move(dir)), vtk_(vt
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create output folder " + dir_.string() + ": " + ec.message());
-  stats_ = "time,set,count,min_x,min_y,min_z,max_x,max_y,max_z,kinetic_energy,max_speed,mean_density_error,max_density_error\n";
+}
+
+std::string FrameWriter::stats_header(const core::Simulation& sim) {
+  std::string h = "time,set,count,min_x,min_y,min_z,max_x,max_y,max_z,kinetic_energy,max_speed,mean_density_error,"
+                  "max_density_error";
+  for (int b = 0; b < sim.behavior_count(); ++b) h += std::string(",mean_weight.") + sim.behavior_id(b);
+  return h + "\n";
 }
 
 int FrameWriter::remove_earlier_run() {
@@ -168,9 +174,12 @@ void FrameWriter::append_stats(const core::Simulation& sim) {
     double ke = 0.0, vmax = 0.0, err_sum = 0.0, err_max = 0.0;
   };
   std::vector<Acc> acc(sim.sets().size());
+  const int behaviors = sim.behavior_count();
+  std::vector<double> weight_sum(acc.size() * size_t(behaviors), 0.0);
   for (int32_t i = 0; i < n; ++i) {
     Acc& a = acc[size_t(set_of[i])];
     ++a.count;
+    for (int b = 0; b < behaviors; ++b) weight_sum[size_t(set_of[i]) * size_t(behaviors) + size_t(b)] += sim.weight_of(b, i);
     double v2 = 0.0;
     for (int k = 0; k < dims; ++k) {
       a.lo[k] = std::min(a.lo[k], ps.x(k)[i]);
@@ -195,8 +204,11 @@ void FrameWriter::append_stats(const core::Simulation& sim) {
     os << "," << num(a.ke) << "," << num(a.vmax) << ",";
     if (a.dens) os << num(a.err_sum / double(a.dens)) << "," << num(a.err_max);
     else os << ",";
+    for (int b = 0; b < behaviors; ++b)
+      os << "," << (a.count ? num(weight_sum[s * size_t(behaviors) + size_t(b)] / double(a.count)) : "");
     os << "\n";
   }
+  if (stats_.empty()) stats_ = stats_header(sim);
   stats_ += os.str();
   write_file_atomically(dir_ / "stats.csv", stats_);
 }

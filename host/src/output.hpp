@@ -31,6 +31,8 @@ class FrameWriter {
   std::string frame_name(int index) const;
   void write_vtp(const core::Simulation& sim, const std::filesystem::path& file) const;
   void append_stats(const core::Simulation& sim);
+  // The stats.csv header: fixed columns, then mean_weight.BEHAVIOR for each behavior of the scene.
+  static std::string stats_header(const core::Simulation& sim);
   std::filesystem::path dir_;
   bool vtk_;
   std::vector<std::pair<double, std::string>> frames_;

@@ -92,10 +92,11 @@ struct Packed {
 struct PackedState {
   double vx, vy, vz;
   double pressure_term;  // m_j^2 p_j / rho_j^2 (Solenthaler & Pajarola's p_j / delta_j^2)
-  double is_boundary;    // 1 for static boundary particles, else 0
-  double boundary_volume;
-  double visc_volume;  // m_j / rho_j (moving) or V_b (boundary)
+  double mirror;         // rho0_j p_j (1/rho_j^2 + 1/rho0_j^2): j's Akinci term against a boundary share
+  double boundary_volume;  // V_j as a boundary to others: Akinci's V_b, or m_j / rho0_j for a moving particle
+  double visc_volume;  // m_j / rho_j (fluid) or V_j (boundary, solid)
   double visc_nu;      // nu_j; 0 for boundary (the fluid particle's boundary_viscosity applies)
+  double nu_b2;        // 2 boundary_viscosity_j (its friction against a boundary share); 0 without fluid
   double mass;         // m_j (moving), 0 (boundary)
   double av;           // alpha_j h c_j; 0 where the weight is 0
   double weight;       // w_j of the fluid (0 for boundaries)

@@ -81,18 +81,26 @@ void equation_of_state(const usph_pass_context& c) {
     s.vx = c.velocity[0][i];
     s.vy = c.velocity[1][i];
     s.vz = z ? c.velocity[2][i] : 0.0;
+    s.boundary_volume = v[i];
     if (is_boundary(c, i)) {
       s.pressure_term = 0.0;
-      s.is_boundary = 1.0;
-      s.boundary_volume = v[i];
+      s.mirror = 0.0;
       s.visc_volume = v[i];
       s.visc_nu = 0.0;  // set per fluid particle from its boundary_viscosity in the force pass
+      s.nu_b2 = 0.0;
       s.mass = 0.0;
       s.av = 0.0;
       s.weight = 0.0;
       continue;
     }
     const double w = usph::sdk::weight(c, i);
+    if (w == 0.0) {
+      // A moving particle without fluid (a solid): a boundary to the fluid, moving with its own velocity.
+      s.pressure_term = s.mirror = s.visc_nu = s.nu_b2 = s.av = s.weight = 0.0;
+      s.visc_volume = v[i];
+      s.mass = c.mass[i];
+      continue;
+    }
     double p = 0.0;
     // DFSPH writes its own pressure (dfsph.cpp); its particles take no Tait pressure and no artificial viscosity.
     const bool tait = w > 0.0 && !in.dfsph;
@@ -112,10 +120,11 @@ void equation_of_state(const usph_pass_context& c) {
     const double rho = c.density[i] > 0.0 ? c.density[i] : 1.0;
     // Solenthaler & Pajarola 2008: F_i = -sum_j (p_i/delta_i^2 + p_j/delta_j^2) grad W, delta = rho/m.
     s.pressure_term = p * c.mass[i] * c.mass[i] / (rho * rho);
-    s.is_boundary = 0.0;
-    s.boundary_volume = 0.0;
+    const double rho0 = usph::sdk::get(c, rest_density, i);
+    s.mirror = tait ? rho0 * p * (1.0 / (rho * rho) + 1.0 / (rho0 * rho0)) : 0.0;
     s.visc_volume = c.mass[i] / rho;
-    s.visc_nu = w > 0.0 ? usph::sdk::get(c, viscosity, i) : 0.0;
+    s.visc_nu = usph::sdk::get(c, viscosity, i);
+    s.nu_b2 = 2.0 * usph::sdk::get(c, boundary_viscosity, i);
     s.mass = c.mass[i];
     s.av = tait ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
     s.weight = w;
@@ -129,8 +138,8 @@ namespace {
 // The force pass's j-side data of one block, as arrays (about 6 KiB on the stack).
 struct StateBlock {
   alignas(64) double vx[kBlock], vy[kBlock], vz[kBlock];
-  alignas(64) double pressure_term[kBlock], is_boundary[kBlock], boundary_volume[kBlock], visc_volume[kBlock];
-  alignas(64) double visc_nu[kBlock], mass[kBlock], av[kBlock], weight[kBlock];
+  alignas(64) double pressure_term[kBlock], mirror[kBlock], boundary_volume[kBlock], visc_volume[kBlock];
+  alignas(64) double visc_nu[kBlock], nu_b2[kBlock], mass[kBlock], av[kBlock], weight[kBlock];
 };
 
 // Per-particle sums of the force pass.
@@ -156,9 +165,10 @@ template <class G, bool Xsph, uint32_t Type>
     for (uint32_t a = 0; a < 3; ++a) dv[a] = usph::sdk::data(c, xsph_dv, a);
   for (int32_t i = c.begin; i < c.end; ++i) {
     const double w = usph::sdk::weight(c, i);
-    if (w == 0.0 || is_boundary(c, i)) continue;
+    if (is_boundary(c, i)) continue;
     const PackedState si = st[i];
-    const double rho = c.density[i];
+    // A particle without fluid gathers only the reaction of its fluid neighbors' boundary terms.
+    const double rho = w > 0.0 ? c.density[i] : usph::sdk::get(c, rest_density, i);
     const double rho0 = usph::sdk::get(c, rest_density, i);
     const double m = c.mass[i];
     const double pr = in.dfsph ? 0.0 : c.pressure[i];
@@ -171,6 +181,7 @@ template <class G, bool Xsph, uint32_t Type>
     const double nu_b2 = 2.0 * usph::sdk::get(c, boundary_viscosity, i);
     const double inv_rho = 1.0 / rho;
     const double av = si.av;
+    const double own_volume = si.boundary_volume;
     Sums t;
     // Gather the j-side data of a block into arrays, then a loop without indirect access computes the pair
     // terms, which the compiler vectorizes (the order of the sums is fixed per build).
@@ -180,10 +191,11 @@ template <class G, bool Xsph, uint32_t Type>
       g.vy[q] = si.vy - sj.vy;
       if constexpr (three) g.vz[q] = si.vz - sj.vz;
       g.pressure_term[q] = sj.pressure_term;
-      g.is_boundary[q] = sj.is_boundary;
+      g.mirror[q] = sj.mirror;
       g.boundary_volume[q] = sj.boundary_volume;
       g.visc_volume[q] = sj.visc_volume;
       g.visc_nu[q] = sj.visc_nu;
+      g.nu_b2[q] = sj.nu_b2;
       g.mass[q] = sj.mass;
       g.av[q] = sj.av;
       g.weight[q] = sj.weight;
@@ -206,20 +218,24 @@ template <class G, bool Xsph, uint32_t Type>
         // grad W = f * (dx, dy, dz)
         const double f =
             inside ? k.template derivative_over_r_in_support<Type>(r * k.inv_support, X * (r2 + eps2)) : 0.0;
-        // The pair weight of fluid-fluid terms; boundary neighbors (weight 0) take the particle's own weight.
+        // The pair weight of fluid-fluid terms; the rest of each side's weight faces the other as a boundary
+        // (Akinci 2012), moving with its velocity: wb = w_i - w_ij against j, and j's share wr = w_j - w_ij
+        // against i, whose reaction i gathers (m_j / m_i times j's term), so momentum is conserved.
         const double wij = usph::sdk::pair_weight(w, g.weight[q]);
-        const double wb = w * g.is_boundary[q];
+        const double wb = w - wij;
+        const double wr = (g.weight[q] - wij) * g.mass[q] * inv_m * own_volume;
+        const double vb = g.boundary_volume[q];
         const double vv = g.visc_volume[q];
-        const double press = wij * (own + g.pressure_term[q] * inv_m) + w * g.boundary_volume[q] * mirror;
+        const double press = wij * (own + g.pressure_term[q] * inv_m) + wb * vb * mirror + wr * g.mirror[q];
         // Morris et al. 1997, eq. 8 with mu = rho nu: m_j (nu_i / rho_j + nu_j / rho_i) (x_ij . grad W) /
         // (r^2 + 0.01 h^2) v_ij, symmetric in i and j so that momentum is conserved; boundaries: 2 nu_b V_b.
-        const double visc_coef = wij * (nu * vv + g.visc_nu[q] * g.mass[q] * inv_rho) + wb * nu_b2 * vv;
+        const double visc_coef = wij * (nu * vv + g.visc_nu[q] * g.mass[q] * inv_rho) + wb * nu_b2 * vb + wr * g.nu_b2[q];
         const double visc = visc_coef * f * r2 * inv_den;
         const double vx = g.vx[q], vy = g.vy[q], vz = three ? g.vz[q] : 0.0;
         const double vdotx = three ? vx * dx + vy * dy + vz * dz : vx * dx + vy * dy;
         // a_i -= m_j Pi_ij grad W, Pi_ij = -alpha h c_avg v.x / (rho_avg (r^2 + eps h^2)) for approaching pairs,
         // with 1 / rho_avg taken as the mean of 1/rho_i and 1/rho_j (symmetric, no division per pair).
-        const double art_coef = wij * 0.25 * (av + g.av[q]) * (g.mass[q] * inv_rho + vv) + wb * av * vv;
+        const double art_coef = wij * 0.25 * (av + g.av[q]) * (g.mass[q] * inv_rho + vv) + wb * av * vb + wr * g.av[q];
         const double artificial = art_coef * std::min(vdotx, 0.0) * inv_den * f;
         ax += (artificial - press * f) * dx + visc * vx;
         ay += (artificial - press * f) * dy + visc * vy;

@@ -173,11 +173,12 @@ TEST_P(RunOutput, StatsHaveHeaderOneRowPerFrameAndExactFreeFallSpeed) {
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "time,set,count,min_x,min_y,min_z,max_x,max_y,max_z,kinetic_energy,max_speed,mean_density_error,"
-                  "max_density_error");
+                  "max_density_error,mean_weight.gravity");
   int rows = 0;
   while (std::getline(in, line)) {
     const auto f = split(line, ',');
-    ASSERT_EQ(f.size(), 13u) << line;
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_EQ(f[13], "1") << "the block carries gravity with weight 1";
     const double t = std::stod(f[0]);
     EXPECT_NEAR(t, rows / 20.0, 1e-12) << line;
     EXPECT_EQ(f[1], "block");

@@ -151,6 +151,11 @@ class Simulation {
   std::string describe_plan() const;
   // The behaviors' own run statistics (usph_behavior_desc.summary), "id: text; id: text"; empty when none.
   std::string behavior_summaries() const;
+  // The behaviors (one per plugin behavior, instances merged), in the order of add_behavior.
+  int behavior_count() const { return int(calls_.size()); }
+  const char* behavior_id(int call) const;
+  // Blended weight of behavior `call` at particle i now (0 where the set does not carry it).
+  double weight_of(int call, int32_t particle) const;
   // Names of the behavior instances used by set s with a non-zero weight.
   std::string active_behaviors(int set) const;
   // When each behavior instance of a set is active (weight > 0), for the plan.
