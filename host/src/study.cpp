@@ -1,5 +1,6 @@
 #include "study.hpp"
 
+#include "plate_period.hpp"
 #include "release_delay.hpp"
 
 #include <algorithm>
@@ -44,6 +45,9 @@ struct Study {
   // measure martin_moyce_front: "fit" (a release delay fitted per run, release_delay.hpp) or a fixed delay in T.
   std::string release_delay = "fit";
   double fixed_delay = 0.0;
+  // measure plate_period: the plate's free length and thickness (m), and the probe particle's position.
+  double plate_length = 0.0, plate_thickness = 0.0;
+  std::array<double, 3> probe{};
   int threads = 0;
   fs::path out;
   std::vector<Axis> grid;
@@ -88,6 +92,22 @@ void parse_finer_run(Study& st, const YAML::Node& s, const std::string& f, Numbe
   }
 }
 
+template <class Number>
+void parse_plate_period(Study& st, const YAML::Node& s, const std::string& f, Number number) {
+  for (const char* key : {"plate_length", "plate_thickness", "probe"})
+    if (!s[key])
+      throw SceneError(at(f, s) + "measure plate_period needs 'plate_length' and 'plate_thickness' (m) and 'probe' "
+                       "([x, y] or [x, y, z] in m, the particle whose y is followed), missing '" + key + "'");
+  st.plate_length = number(s["plate_length"], "plate_length");
+  st.plate_thickness = number(s["plate_thickness"], "plate_thickness");
+  if (!(st.plate_length > 0 && st.plate_thickness > 0))
+    throw SceneError(at(f, s["plate_length"]) + "'plate_length' and 'plate_thickness' must be > 0 m");
+  const YAML::Node p = s["probe"];
+  if (!p.IsSequence() || p.size() < 2 || p.size() > 3)
+    throw SceneError(at(f, p) + "expected [x, y] or [x, y, z] in m for 'probe'");
+  for (size_t a = 0; a < p.size(); ++a) st.probe[a] = number(p[a], "probe");
+}
+
 Study parse_study(const fs::path& file) {
   Study st;
   st.file = file;
@@ -100,15 +120,16 @@ Study parse_study(const fs::path& file) {
     if (it->first.Scalar() != "study" && it->first.Scalar() != "grid")
       throw SceneError(at(f, it->first) + "unknown key '" + it->first.Scalar() + "' (expected study, grid)");
   const YAML::Node s = root["study"];
-  const std::vector<std::string> keys{"scene",   "mode",      "measure", "reference", "reference_spacing", "quantity",
-                                      "samples", "end",       "threshold", "threads", "output", "release_delay"};
+  const std::vector<std::string> keys{"scene",        "mode",           "measure", "reference", "reference_spacing",
+                                      "quantity",     "samples",        "end",     "threshold", "threads",
+                                      "output",       "release_delay",  "plate_length", "plate_thickness", "probe"};
   for (auto it = s.begin(); it != s.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
       std::string msg = at(f, it->first) + "unknown key '" + k + "' in 'study'";
       if (auto near = closest_name(k, keys); !near.empty()) msg += "; did you mean '" + near + "'?";
       throw SceneError(msg + " (expected one of: scene, mode, measure, reference, reference_spacing, quantity, samples, "
-                             "end, threshold, threads, output, release_delay)");
+                             "end, threshold, threads, output, release_delay, plate_length, plate_thickness, probe)");
     }
   }
   if (!s["scene"]) throw SceneError(at(f, s) + "missing required key 'scene' in 'study'");
@@ -120,9 +141,10 @@ Study parse_study(const fs::path& file) {
   }
   if (!s["measure"]) throw SceneError(at(f, s) + "missing required key 'measure' in 'study'");
   st.measure = s["measure"].Scalar();
-  if (st.measure != "martin_moyce_front" && st.measure != "hydrostatic_profile" && st.measure != "finer_run")
+  if (st.measure != "martin_moyce_front" && st.measure != "hydrostatic_profile" && st.measure != "finer_run" &&
+      st.measure != "plate_period")
     throw SceneError(at(f, s["measure"]) + "unknown measure '" + st.measure +
-                     "' (expected martin_moyce_front, hydrostatic_profile or finer_run)");
+                     "' (expected martin_moyce_front, hydrostatic_profile, finer_run or plate_period)");
   if (st.measure == "martin_moyce_front") {
     if (!s["reference"]) throw SceneError(at(f, s) + "measure martin_moyce_front needs 'reference' (a T,Z CSV)");
     st.reference = file.parent_path() / s["reference"].Scalar();
@@ -149,6 +171,7 @@ Study parse_study(const fs::path& file) {
   if (s["threshold"]) st.threshold = number(s["threshold"], "threshold");
   if (s["threads"]) st.threads = int(number(s["threads"], "threads"));
   if (st.measure == "finer_run") parse_finer_run(st, s, f, number);
+  if (st.measure == "plate_period") parse_plate_period(st, s, f, number);
   st.out = s["output"] ? fs::path(s["output"].Scalar()) : fs::path("out") / ("study_" + st.name);
   const YAML::Node g = root["grid"];
   if (!g.IsMap() || g.size() == 0) throw SceneError(at(f, g) + "'grid' must map settings to lists of values");
@@ -452,6 +475,10 @@ Result run_one(const Study& st, const std::vector<std::string>& values, const St
     sim->setup();
     if (st.measure == "martin_moyce_front") r.error = martin_moyce(*sim, st, end, scene, r);
     else if (st.measure == "hydrostatic_profile") r.error = hydrostatic(*sim, end);
+    else if (st.measure == "plate_period") {
+      const double theory = plate_theory_period(scene, st.plate_length, st.plate_thickness);
+      r.error = std::abs(oscillation_period(*sim, st.probe, 1, end) - theory) / theory;
+    }
     else r.error = finer_run_error(sample_quantity(*sim, st, end), reference);
     r.status = (st.threshold >= 0 && !(r.error <= st.threshold)) ? "inaccurate" : "stable";
   } catch (const core::SimulationError& e) {

@@ -3,9 +3,9 @@
 // (Bonet & Lok 1999, CMAME 180; as in Ganzenmueller 2015, CMAME 286, eqs. 5-11):
 //   F_i = sum_j V0_j (x_j - x_i) (L_i grad W0_ij)^T,   L_i = (sum_j V0_j grad W0_ij X_ij^T)^-1
 //   F_i = R_i S_i (polar),  eps_i = S_i - I - eps_p,i,  sigma_i = 2 mu eps_i + lambda tr(eps_i) I,  P_i = R_i sigma_i
-//   f_i = sum_j w_ij V0_i V0_j (P_i L_i grad W0_ij - P_j L_j grad W0_ji)
+//   f_i = sum_j V0_i V0_j (w_i P_i L_i grad W0_ij - w_j P_j L_j grad W0_ji)
 // P = dPsi/dF for Psi = mu |S - I|^2 + lambda/2 tr(S - I)^2, so the force is minus the gradient of the stored energy
-// sum_i V0_i Psi_i: momentum and (up to the time integration) energy are conserved, and a rigid rotation (S = I) has
+// sum_i w_i V0_i Psi_i: momentum and (up to the time integration) energy are conserved, and a rigid rotation (S = I) has
 // no stress. Zero-energy modes: the penalty of Ganzenmueller 2015, eq. 24, on the part of a bond's length that F
 // does not explain.
 #include <cmath>
@@ -137,7 +137,7 @@ void deform(const usph_pass_context& ctx) {
   const int32_t* solid = usph::sdk::data(ctx, state);
   const auto B = usph::sdk::data(ctx, bonds);
   for (int32_t i = ctx.begin; i < ctx.end; ++i) {
-    if (!solid[i] || usph::sdk::weight(ctx, i) == 0.0 || B.count(i) == 0) {
+    if (solid[i] != solid_state || usph::sdk::weight(ctx, i) == 0.0 || B.count(i) == 0) {
       unstressed<D>(ctx, i);
       continue;
     }
@@ -155,7 +155,8 @@ void deform(const usph_pass_context& ctx) {
       sigma += tau * hooke<D>(m, rate);
     }
     store<D>(ctx, deformation, i, F, 1.0);
-    store<D>(ctx, force_matrix, i, usph::sdk::data(ctx, volume)[i] * R * sigma);
+    // The stored energy is sum_i w_i V0_i Psi_i: each particle's stress acts with its own weight.
+    store<D>(ctx, force_matrix, i, usph::sdk::weight(ctx, i) * usph::sdk::data(ctx, volume)[i] * R * sigma);
     store<D>(ctx, elastic_strain, i, eps);
     usph::sdk::data(ctx, energy_density)[i] = energy;
     usph::sdk::data(ctx, von_mises)[i] = vm;
@@ -194,11 +195,11 @@ void accelerate(const usph_pass_context& ctx) {
       const int32_t j = B.at()[e];
       const double wij = usph::sdk::pair_weight(wi, usph::sdk::weight(ctx, j));
       if (wij == 0.0) continue;
-      // B = V0 P carries its own particle's volume: V0_i V0_j P_i g_ij = V0_j B_i g_ij, and so for j.
-      Vec<D> fij = V0[j] * (Bi * bond_vector<D>(G, e)) - V0[i] * (load<D>(ctx, force_matrix, j) * bond_vector<D>(G, e, true));
-      fij += hourglass<D>(ctx, i, j, rest_vector<D>(X, e), rest_vector<D>(X, e, true), current_offset<D>(ctx, i, j), Fi,
-                          G.at(6)[e]);
-      f += wij * fij;
+      // B = w V0 P carries its own particle's weight and volume: w_i V0_i V0_j P_i g_ij = V0_j B_i g_ij, and so
+      // for j: minus the gradient of sum_i w_i V0_i Psi_i, so partial weights add no work of their own.
+      f += V0[j] * (Bi * bond_vector<D>(G, e)) - V0[i] * (load<D>(ctx, force_matrix, j) * bond_vector<D>(G, e, true));
+      f += wij * hourglass<D>(ctx, i, j, rest_vector<D>(X, e), rest_vector<D>(X, e, true), current_offset<D>(ctx, i, j),
+                              Fi, G.at(6)[e]);
     }
     for (int a = 0; a < D; ++a) ctx.acceleration[a][i] += f(a) / ctx.mass[i];
   });
@@ -222,7 +223,7 @@ void flow(const usph_pass_context& ctx) {
   const int32_t* solid = usph::sdk::data(ctx, state);
   for (int32_t i = ctx.begin; i < ctx.end; ++i) {
     const double limit = usph::sdk::get(ctx, elastic_limit, i);
-    if (!solid[i] || std::isnan(limit)) continue;
+    if (solid[i] != solid_state || std::isnan(limit)) continue;
     const double cap = usph::sdk::get(ctx, plastic_limit, i);
     const double fraction = std::min(1.0, usph::sdk::get(ctx, creep, i) * ctx.dt);
     const Mat<D> eps_p = plastic_return<D>(load<D>(ctx, elastic_strain, i), load<D>(ctx, plastic, i), limit,

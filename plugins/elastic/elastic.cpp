@@ -51,8 +51,8 @@ constexpr usph_behavior_desc make_elastic() {
       "Corotated SPH elasticity (Becker, Ihmsen & Teschner 2009) over a rest neighborhood captured when the elastic "
       "weight rises above 0 and dropped when it falls to 0 (Lenaerts & Dutre 2009), total-Lagrangian with the "
       "corrected kernel gradient (Bonet & Lok 1999): F = sum V0_j x_ij (L grad W0)^T, F = R S, "
-      "sigma = 2 mu eps + lambda tr(eps) I on eps = S - I - eps_p, P = R sigma, f_i = sum w_ij V0_i V0_j "
-      "(P_i L_i grad W0_ij - P_j L_j grad W0_ji); hourglass control after Ganzenmueller 2015 (eq. 24); von Mises "
+      "sigma = 2 mu eps + lambda tr(eps) I on eps = S - I - eps_p, P = R sigma, f_i = sum V0_i V0_j "
+      "(w_i P_i L_i grad W0_ij - w_j P_j L_j grad W0_ji), each stress weighted by its owner's weight; hourglass control after Ganzenmueller 2015 (eq. 24); von Mises "
       "plasticity after Mueller et al. 2004; optional Kelvin-Voigt damping. dt <= courant h / c, "
       "c = sqrt((K + 4G/3)/rho). Failure modes: contact with other bodies and walls is not handled; "
       "large tension with few bonds per particle shows zero-energy modes unless hourglass_control is raised.",

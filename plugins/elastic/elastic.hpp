@@ -58,8 +58,9 @@ inline constexpr usph_channel_desc channels[] = {
                        kept),
     usph::sdk::channel("elastic_correction", "corrected-gradient matrix L = (sum_j V0_j grad W0_ij X_ij^T)^-1", "1",
                        USPH_CHANNEL_REAL, 9, kept),
-    usph::sdk::channel("elastic_state", "1 where the particle holds a rest neighborhood (solid), else 0", "1",
-                       USPH_CHANNEL_INT32, 1, USPH_CHANNEL_PERSISTENT),
+    usph::sdk::channel("elastic_state", "1: solid (holds a rest neighborhood); 2: bonded but its bonds span too "
+                       "little (|L| over 4 times a full lattice's), so it carries no stress of its own; 0: not solid",
+                       "1", USPH_CHANNEL_INT32, 1, USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("elastic_plastic_strain", "plastic strain in the rest frame (3x3, row-major)", "1",
                        USPH_CHANNEL_REAL, 9, USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("elastic_strain", "elastic strain S - I - eps_p of the step's start, in the rest frame; the "
@@ -171,7 +172,13 @@ Mat<D> plastic_return(const Mat<D>& elastic_strain, const Mat<D>& plastic_strain
 // Per-instance state: what has been reported once.
 struct Instance {
   bool warned_no_lists = false;
+  double lattice_correction = 0.0;  // |L|_2 of a particle inside a full lattice (0: not computed yet)
 };
+
+inline constexpr int solid_state = 1, degenerate_state = 2;
+// A bond set whose |L|_2 exceeds this multiple of the full lattice's would make the particle too stiff for the
+// step (a lattice corner has 3.0 in 2D, 3.4 in 3D).
+inline constexpr double max_correction_ratio = 4.0;
 
 // The passes and the setup and begin hook.
 void deformation_pass(const usph_pass_context& ctx);

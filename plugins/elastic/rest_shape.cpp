@@ -6,6 +6,7 @@
 // its rest vector in that particle's rotated frame, R^T (x_j - x_i), so re-solidifying against a turned body adds
 // no stress. Runs serially in the begin-stage hook, only on steps where some particle changes state.
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -80,6 +81,32 @@ std::vector<std::vector<Entry>> new_entries(const usph_pass_context& ctx, const 
   return added;
 }
 
+template <int D>
+double spectral_norm(const Mat<D>& m) {
+  return Eigen::JacobiSVD<Mat<D>>(m).singularValues()(0);
+}
+
+// |L|_2 of a particle with every lattice neighbor within the support: the scale against which a thin bond set is
+// judged (it depends on the kernel and on H/d).
+template <int D>
+double lattice_correction(const usph_pass_context& ctx, const usph::kernels::Kernel& k) {
+  auto* inst = static_cast<Instance*>(ctx.instance);
+  if (inst->lattice_correction > 0.0) return inst->lattice_correction;
+  const int reach = int(std::ceil(ctx.support / ctx.spacing));
+  const double volume = std::pow(ctx.spacing, D);
+  Mat<D> M = Mat<D>::Zero();
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b)
+      for (int c = (D == 3 ? -reach : 0); c <= (D == 3 ? reach : 0); ++c) {
+        Vec<D> X;
+        X(0) = a * ctx.spacing, X(1) = b * ctx.spacing;
+        if constexpr (D == 3) X(2) = c * ctx.spacing;
+        if (X.norm() > 0.0 && X.norm() < ctx.support) M += volume * rest_gradient<D>(k, X) * X.transpose();
+      }
+  inst->lattice_correction = spectral_norm<D>(M.inverse());
+  return inst->lattice_correction;
+}
+
 // Rewrites both ragged channels: surviving old bonds, then the new ones. Returns which particles' lists changed.
 std::vector<uint8_t> rebuild(const usph_pass_context& ctx, const std::vector<int8_t>& change,
                              const std::vector<std::vector<Entry>>& added) {
@@ -126,22 +153,45 @@ std::vector<uint8_t> rebuild(const usph_pass_context& ctx, const std::vector<int
   return touched;
 }
 
+// Applies one round of captures and drops: bonds, states, rest volumes. Marks in `touched` whose bonds changed.
 template <int D>
-void transition(const usph_pass_context& ctx, std::vector<int8_t>& change) {
+void apply_changes(const usph_pass_context& ctx, std::vector<int8_t>& change, std::vector<uint8_t>& touched) {
   settle_captures(ctx, change);
-  const auto added = new_entries<D>(ctx, change);
-  const std::vector<uint8_t> touched = rebuild(ctx, change, added);
+  const std::vector<uint8_t> round = rebuild(ctx, change, new_entries<D>(ctx, change));
   int32_t* solid = usph::sdk::data(ctx, state);
   double* V0 = usph::sdk::data(ctx, volume);
   for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    touched[size_t(i)] |= round[size_t(i)];
     if (change[size_t(i)] == keep) continue;
-    solid[i] = change[size_t(i)] == capturing ? 1 : 0;
+    solid[i] = change[size_t(i)] == capturing ? solid_state : 0;
     V0[i] = solid[i] ? ctx.mass[i] / usph::sdk::get(ctx, rest_density, i) : 0.0;
     for (uint32_t c = 0; c < 9; ++c) usph::sdk::data(ctx, plastic, c)[i] = 0.0;
   }
+}
+
+// Captures and drops until every solid particle keeps at least D + 1 bonds (a solid left with fewer, when its
+// neighbors melt, drops too: with D bonds F explains any motion of them, so its stress follows no shape), then
+// recomputes L of every particle whose bonds changed.
+template <int D>
+void transition(const usph_pass_context& ctx, std::vector<int8_t>& change) {
+  std::vector<uint8_t> touched(size_t(ctx.particle_count), 0);
+  int32_t* solid = usph::sdk::data(ctx, state);
+  for (bool again = true; again;) {
+    apply_changes<D>(ctx, change, touched);
+    const auto B = usph::sdk::data(ctx, bonds);
+    again = false;
+    std::fill(change.begin(), change.end(), int8_t(keep));
+    for (int32_t i = 0; i < ctx.particle_count; ++i)
+      if (solid[i] && B.count(i) < min_bonds(D)) change[size_t(i)] = dropping, again = true;
+  }
   const usph::kernels::Kernel k = usph::sdk::kernel_of(ctx);
-  for (int32_t i = 0; i < ctx.particle_count; ++i)
-    if (touched[size_t(i)] && solid[i]) store<D>(ctx, correction, i, correction_matrix<D>(ctx, k, i));
+  const double limit = max_correction_ratio * lattice_correction<D>(ctx, k);
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    if (!touched[size_t(i)] || !solid[i]) continue;
+    const Mat<D> L = correction_matrix<D>(ctx, k, i);
+    store<D>(ctx, correction, i, L);
+    solid[i] = spectral_norm<D>(L) <= limit ? solid_state : degenerate_state;
+  }
   cache_bond_gradients<D>(ctx, k);
 }
 

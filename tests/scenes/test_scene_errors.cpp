@@ -181,3 +181,17 @@ TEST(SceneCheck, ShippedExampleScenesAreValid) {
 }
 
 }  // namespace
+
+// Every scene shipped in examples/scenes checks clean with the plugins of this build: exit 0 and an "ok:" line.
+TEST(ShippedScenes, EveryExampleSceneChecksClean) {
+  const fs::path dir = fs::path(USPH_SOURCE_DIR) / "examples" / "scenes";
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    const CommandResult r = run_usph(dir, "check " + e.path().filename().string());
+    EXPECT_EQ(r.status, 0) << e.path().filename() << ": " << r.output;
+    EXPECT_EQ(r.output.rfind(e.path().filename().string() + ": ok:", 0), 0u) << r.output;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}

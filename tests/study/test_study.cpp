@@ -240,3 +240,35 @@ TEST(Study, ReleaseDelayThatIsNotANumberNamesTheLine) {
             std::string::npos)
       << r.output;
 }
+
+// plate_period: the period error of each run against plate theory, as the elastic validation measures it (at 4
+// particles across: about 7.5 % with support 1.5 d and 20 % with 2 d), so the smaller support is the better run.
+TEST(Study, PlatePeriodMeasuresThePeriodErrorAgainstPlateTheory) {
+  const fs::path out = fresh_dir("plate");
+  const Result r = run("study small_plate_period.yaml --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto t = rows(out / "results.csv");
+  ASSERT_EQ(t.size(), 3u) << "header plus one row per run";
+  const size_t err = column(t[0], "error"), support = column(t[0], "support_factor");
+  double e15 = NAN, e20 = NAN;
+  for (size_t i = 1; i < t.size(); ++i) (t[i][support] == "1.5" ? e15 : e20) = std::stod(t[i][err]);
+  std::printf("plate_period at d = 0.005: error %.4f (support 1.5 d), %.4f (2 d)\n", e15, e20);
+  EXPECT_GT(e15, 0.03);
+  EXPECT_LT(e15, 0.12);
+  EXPECT_GT(e20, e15);
+  fs::remove_all(out);
+}
+
+TEST(Study, PlatePeriodWithoutAProbeNamesTheMissingKey) {
+  const fs::path dir = fresh_dir("plate_bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "study:\n  scene: x.yaml\n  measure: plate_period\n  plate_length: 0.2\n"
+                                     "  plate_thickness: 0.02\ngrid:\n  particle_spacing: [0.1]\n";
+  const Result r = run("study '" + (dir / "bad.yaml").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2:3: error: measure plate_period needs 'plate_length' and 'plate_thickness' (m) "
+                          "and 'probe' ([x, y] or [x, y, z] in m, the particle whose y is followed), missing 'probe'"),
+            std::string::npos)
+      << r.output;
+  fs::remove_all(dir);
+}

@@ -69,7 +69,8 @@ TEST(OscillatingPlateFine, PeriodMatchesPlateTheoryFine) {
 }
 
 // The tip's mean deflection over whole first-mode periods (an undamped plate released straight under gravity swings
-// about its static shape) against Euler-Bernoulli w L^4 / (8 E' I): within 5 % at 10 particles across (fine).
+// about its static shape) against Euler-Bernoulli w L^4 / (8 E' I). Kelvin-Voigt damping would settle it only at a
+// prohibitive step (plugins/elastic/README.md), so the swing is averaged instead.
 void cantilever(double spacing, int periods, double tolerance) {
   auto run = validation::load(examples + "cantilever.yaml", spacing);
   auto& sim = *run->sim;
@@ -97,9 +98,10 @@ void cantilever(double spacing, int periods, double tolerance) {
 // +15 % measured; the 5 % gate is the fine test's).
 TEST(Cantilever, StaticDeflectionMatchesEulerBernoulliCoarse) { cantilever(0.004, 4, 0.20); }
 
+// Fine: 16 particles across, four periods (about 7 minutes): within 5 % (+4.1 % measured; at 10 across +5.8 %).
 TEST(CantileverFine, StaticDeflectionMatchesEulerBernoulliFine) {
   if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
-  cantilever(0.002, 10, 0.05);
+  cantilever(0.00125, 4, 0.05);
 }
 
 namespace {
