@@ -14,17 +14,25 @@
 
 namespace usph_elastic {
 
-template <int D>
-Mat<D> deformation_gradient(const usph_pass_context& ctx, int32_t i) {
+namespace {
+// sum_j V0_j d_j g_ij^T over i's bonds, with d_j = difference(j) (x_j - x_i for F, v_j - v_i for dF/dt).
+template <int D, class Difference>
+Mat<D> bond_sum(const usph_pass_context& ctx, int32_t i, Difference&& difference) {
   const auto B = usph::sdk::data(ctx, bonds);
   const auto G = usph::sdk::data(ctx, bond_gradient);
   const double* V0 = usph::sdk::data(ctx, volume);
-  Mat<D> F = Mat<D>::Zero();
+  Mat<D> sum = Mat<D>::Zero();
   for (int32_t e = B.begin(i); e < B.end(i); ++e) {
     const int32_t j = B.at()[e];
-    F += V0[j] * current_offset<D>(ctx, i, j) * bond_vector<D>(G, e).transpose();
+    sum += V0[j] * difference(j) * bond_vector<D>(G, e).transpose();
   }
-  return F;
+  return sum;
+}
+}  // namespace
+
+template <int D>
+Mat<D> deformation_gradient(const usph_pass_context& ctx, int32_t i) {
+  return bond_sum<D>(ctx, i, [&](int32_t j) { return current_offset<D>(ctx, i, j); });
 }
 
 template <>
@@ -110,17 +118,11 @@ double von_mises_of(const Mat<D>& sigma, double sigma_zz) {
 // dF/dt = sum_j V0_j (v_j - v_i) g_ij^T: the strain rate Kelvin-Voigt damping acts on.
 template <int D>
 Mat<D> deformation_rate(const usph_pass_context& ctx, int32_t i) {
-  const auto B = usph::sdk::data(ctx, bonds);
-  const auto G = usph::sdk::data(ctx, bond_gradient);
-  const double* V0 = usph::sdk::data(ctx, volume);
-  Mat<D> dF = Mat<D>::Zero();
-  for (int32_t e = B.begin(i); e < B.end(i); ++e) {
-    const int32_t j = B.at()[e];
+  return bond_sum<D>(ctx, i, [&](int32_t j) {
     Vec<D> dv;
     for (int a = 0; a < D; ++a) dv(a) = ctx.velocity[a][j] - ctx.velocity[a][i];
-    dF += V0[j] * dv * bond_vector<D>(G, e).transpose();
-  }
-  return dF;
+    return dv;
+  });
 }
 
 template <int D>

@@ -27,17 +27,6 @@ double max_dt(const usph_pass_context& ctx) {
   return dt;
 }
 
-usph_status create(const usph_instance_info*, void** out) {
-  try {
-    *out = new Instance();
-    return USPH_OK;
-  } catch (...) {
-    return USPH_OUT_OF_MEMORY;
-  }
-}
-
-void destroy(void* instance) { delete static_cast<Instance*>(instance); }
-
 constexpr usph_pass_desc passes[] = {
     // Particle passes: they sum over bonds, not over neighbor lists, so a scene of solids pays for no lists.
     usph::sdk::pass("deformation", USPH_PASS_PARTICLE, USPH_STAGE_DENSITY, &usph::sdk::kernel<&deformation_pass>),
@@ -60,8 +49,8 @@ constexpr usph_behavior_desc make_elastic() {
   d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN;
   d.stage_hook = &usph::sdk::hook<&rest_shape_hook>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
-  d.create = &create;
-  d.destroy = &destroy;
+  d.create = &usph::sdk::create_state<Instance>;
+  d.destroy = &usph::sdk::destroy_state<Instance>;
   return d;
 }
 

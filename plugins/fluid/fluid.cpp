@@ -81,16 +81,6 @@ double max_dt(const usph_pass_context& c) {
   return dt;
 }
 
-usph_status create(const usph_instance_info*, void** out) {
-  try {
-    *out = new Instance();
-    return USPH_OK;
-  } catch (...) {
-    return USPH_OUT_OF_MEMORY;
-  }
-}
-void destroy(void* p) { delete static_cast<Instance*>(p); }
-
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
       "fluid", "1.1.0",
@@ -106,8 +96,8 @@ usph_behavior_desc make_fluid() {
                   (1u << USPH_STAGE_INTEGRATE);
   d.stage_hook = &usph::sdk::hook<&on_stage>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
-  d.create = &create;
-  d.destroy = &destroy;
+  d.create = &usph::sdk::create_state<Instance>;
+  d.destroy = &usph::sdk::destroy_state<Instance>;
   d.summary = &summary;
   return d;
 }

@@ -168,6 +168,22 @@ usph_status max_dt(const usph_pass_context* ctx, usph_real* out) noexcept {
   return guard(ctx, [&] { *out = Fn(*ctx); });
 }
 
+// usph::sdk::create_state<T> / destroy_state<T>: create() and destroy() for per-instance state that is a
+// default-constructed T (d.create = &usph::sdk::create_state<Instance>; d.destroy = &usph::sdk::destroy_state<Instance>).
+template <class T>
+usph_status create_state(const usph_instance_info*, void** out) noexcept {
+  try {
+    *out = new T();
+    return USPH_OK;
+  } catch (...) {
+    return USPH_OUT_OF_MEMORY;
+  }
+}
+template <class T>
+void destroy_state(void* instance) noexcept {
+  delete static_cast<T*>(instance);
+}
+
 // ---- accessors ---------------------------------------------------------------------------------------------------
 
 // Property k of particle i, component c (stride 0 views are uniform).
