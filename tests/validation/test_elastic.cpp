@@ -266,3 +266,45 @@ TEST(ElasticSpin, FreeSpinningSquareKeepsItsShapeAndEnergy) {
   EXPECT_NEAR(l1, l0, 1e-9 * std::abs(l0));
   EXPECT_LT(rms, 0.1 * 0.02);
 }
+
+// An elastic weight that rises after setup in a scene without neighbor lists: nothing is captured, and the plugin
+// warns exactly once with the reason and the remedy.
+TEST(ElasticTransitions, LateWeightWithoutNeighborListsWarnsOnceAndCapturesNothing) {
+  auto run = validation::load(scenes + "elastic_late_weight.yaml", 0.01);
+  auto& sim = *run->sim;
+  std::vector<std::string> warnings;
+  sim.set_log([&](int level, const std::string& m) {
+    if (level == USPH_LOG_WARNING) warnings.push_back(m);
+  });
+  sim.setup();
+  sim.advance_to(0.05);
+  const auto& ps = sim.particles();
+  const int32_t* state = ps.channel(*ps.find("elastic_state")).ints();
+  int solid = 0;
+  for (int32_t i = 0; i < ps.size(); ++i) solid += state[i] != 0;
+  EXPECT_EQ(solid, 0);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("has no neighbor lists to capture a rest shape from (no behavior with a pair pass, such "
+                             "as fluid or heat, is active on it)"),
+            std::string::npos)
+      << warnings[0];
+}
+
+// The same block with heat on it (so its set has neighbor lists): the rest shape is captured once the weight rises,
+// mid-fall, and the capture adds no stress (von Mises below 1e-9 E on every particle), as the methods brief's
+// re-solidify test asks.
+TEST(ElasticTransitions, LateWeightWithNeighborListsCapturesAStressFreeShape) {
+  auto run = validation::load(scenes + "elastic_late_weight_lists.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  sim.advance_to(0.05);
+  const auto& ps = sim.particles();
+  const int32_t* state = ps.channel(*ps.find("elastic_state")).ints();
+  const double* vm = validation::real_channel(sim, "elastic_von_mises");
+  int solid = 0;
+  double worst = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i) solid += state[i] == 1, worst = std::max(worst, vm[i]);
+  std::printf("late capture: %d of %d particles solid, worst von Mises %.3e Pa\n", solid, ps.size(), worst);
+  EXPECT_EQ(solid, ps.size());
+  EXPECT_LT(worst, 1e-9 * 1e5);
+}

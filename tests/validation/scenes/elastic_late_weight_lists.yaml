@@ -1,0 +1,16 @@
+# A falling block whose elastic weight rises from 0 to 1 over its first 10 ms; heat on it (a pair pass) gives the set
+# neighbor lists, so the rest shape is captured mid-fall, stress-free.
+scene:
+  dimensions: 2
+  end: 0.05
+  fps: 100
+  particle_spacing: 0.01
+  output: {format: none}
+behaviors:
+  gravity: {plugin: gravity, g: [0, -9.81]}
+  warmth: {plugin: heat}
+  rubber: {plugin: elastic, youngs_modulus: 1.0e5, poisson_ratio: 0.3, rest_density: 1000}
+sets:
+  block:
+    shape: {box: {min: [0, 0], max: [0.05, 0.05]}}
+    behaviors: [gravity, warmth, {use: rubber, weight: [[0, 0], [0.01, 1]]}]
