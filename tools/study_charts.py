@@ -61,10 +61,20 @@ def pareto(settings, rows, name, out):
         fig.savefig(f"{out}/{name}_pareto.{ext}")
 
 
+def axis_order(values):
+    """Numbers in numeric order (5.0e5 before 2.0e6), then words in text order."""
+    def key(v):
+        try:
+            return (0, float(v), "")
+        except ValueError:
+            return (1, 0.0, v)
+    return sorted(values, key=key)
+
+
 def stability(settings, rows, name, out):
     sx, sy = settings[0], settings[1]
-    xs = sorted({d[sx] for d in rows}, key=lambda v: float(v) if v.replace(".", "", 1).replace("e-", "").isdigit() else v)
-    ys = sorted({d[sy] for d in rows}, key=lambda v: float(v) if v.replace(".", "", 1).replace("e-", "").isdigit() else v)
+    xs = axis_order({d[sx] for d in rows})
+    ys = axis_order({d[sy] for d in rows})
     style = {"stable": ("o", "tab:green"), "inaccurate": ("s", "tab:orange"), "unstable": ("X", "tab:red")}
     fig, ax = plt.subplots(figsize=(7, 5.5))
     seen = set()
