@@ -67,8 +67,8 @@ inline constexpr usph_channel_desc channels[] = {
                        "end stage returns it to the yield surface", "1", USPH_CHANNEL_REAL, 9, USPH_CHANNEL_NO_OUTPUT),
     usph::sdk::channel("elastic_deformation", "deformation gradient F (3x3, row-major)", "1", USPH_CHANNEL_REAL, 9,
                        USPH_CHANNEL_NO_OUTPUT),
-    usph::sdk::channel("elastic_force_matrix", "V0 P: rest volume x first Piola-Kirchhoff stress (3x3, row-major)",
-                       "N m", USPH_CHANNEL_REAL, 9, USPH_CHANNEL_NO_OUTPUT),
+    usph::sdk::channel("elastic_force_matrix", "w V0 P: weight x rest volume x first Piola-Kirchhoff stress "
+                       "(3x3, row-major)", "N m", USPH_CHANNEL_REAL, 9, USPH_CHANNEL_NO_OUTPUT),
     usph::sdk::channel("elastic_energy_density", "stored elastic energy per rest volume", "J/m^3", USPH_CHANNEL_REAL,
                        1, 0u),
     usph::sdk::channel("elastic_von_mises", "von Mises equivalent of the stress in the rotated frame", "Pa",

@@ -32,7 +32,7 @@ inline double elastic_energy(const usph::core::Simulation& sim) {
   return e;
 }
 
-// First Piola-Kirchhoff stress of particle i from the channels: P = (V0 P) / V0 (D x D block).
+// First Piola-Kirchhoff stress of particle i from the channels: P = (w V0 P) / V0 (D x D block; w = 1 in the tests).
 inline Eigen::Matrix3d piola_stress(const usph::core::Simulation& sim, int32_t i, int dims) {
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   for (int r = 0; r < dims; ++r)
