@@ -70,6 +70,7 @@ void Simulation::refresh_views() {
     x.courant = settings_.cfl;
     for (int a = 0; a < 3; ++a) {
       x.period[a] = a < settings_.dimensions ? settings_.period_length[size_t(a)] : 0.0;
+      x.period_origin[a] = a < settings_.dimensions ? settings_.period_min[size_t(a)] : 0.0;
       x.position[a] = store_.x(a);
       x.velocity[a] = store_.v(a);
       x.acceleration[a] = store_.a(a);
@@ -80,6 +81,7 @@ void Simulation::refresh_views() {
     x.rest_density = store_.channel(store_.rest_density).reals();
     x.set_index = store_.sets();
     x.global_id = store_.ids();
+    x.pinned = store_.pins();
     x.set_is_boundary = set_is_boundary_.data();
     x.set_count = int32_t(sets_.size());
     if (grid_ && !grid_->offsets().empty() && (needs_neighbors_ || !setup_done_)) {

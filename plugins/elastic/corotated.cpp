@@ -151,7 +151,7 @@ void deform(const usph_pass_context& ctx) {
     Mat<D> sigma = hooke<D>(m, eps);
     const double energy = m.mu * eps.squaredNorm() + 0.5 * m.lambda * eps.trace() * eps.trace();
     const double vm = von_mises_of<D>(sigma, m.lambda * eps.trace());
-    if (const double tau = usph::sdk::get(ctx, damping, i); tau > 0.0) {
+    if (const double tau = usph::sdk::get(ctx, kelvin_voigt_time, i); tau > 0.0) {
       const Mat<D> dF = deformation_rate<D>(ctx, i);
       const Mat<D> rate = 0.5 * (R.transpose() * dF + dF.transpose() * R);
       sigma += tau * hooke<D>(m, rate);

@@ -9,11 +9,18 @@
 namespace usph_elastic {
 namespace {
 
-// Setup captures the first rest neighborhoods from the setup lists; begin handles later transitions.
-void rest_shape_hook(const usph_pass_context& ctx, uint32_t) { update_rest_shape(ctx); }
+// Setup captures the first rest neighborhoods from the setup lists; begin handles later transitions; integrate
+// damps motion relative to each body's rigid motion.
+void stage_hook(const usph_pass_context& ctx, uint32_t stage) {
+  if (stage == USPH_STAGE_INTEGRATE)
+    damp_relative_motion(ctx);
+  else
+    update_rest_shape(ctx);
+}
 
 // Explicit limits: dt <= courant h / c with the P-wave speed c = sqrt((lambda + 2 mu) / rho) = sqrt((K + 4G/3) / rho),
 // and, with Kelvin-Voigt damping (a viscosity tau c^2), dt <= 0.125 h^2 / (tau c^2) as for a fluid's viscosity.
+// `damping` is applied as an exact exponential decay: it limits no step.
 double max_dt(const usph_pass_context& ctx) {
   const double h = 0.5 * ctx.support;
   double dt = std::numeric_limits<double>::infinity();
@@ -22,7 +29,7 @@ double max_dt(const usph_pass_context& ctx) {
     const Lame m = lame(ctx, i);
     const double c2 = (m.lambda + 2.0 * m.mu) / usph::sdk::get(ctx, rest_density, i);
     dt = std::min(dt, ctx.courant * h / std::sqrt(c2));
-    if (const double tau = usph::sdk::get(ctx, damping, i); tau > 0.0) dt = std::min(dt, 0.125 * h * h / (tau * c2));
+    if (const double tau = usph::sdk::get(ctx, kelvin_voigt_time, i); tau > 0.0) dt = std::min(dt, 0.125 * h * h / (tau * c2));
   }
   return dt;
 }
@@ -42,12 +49,12 @@ constexpr usph_behavior_desc make_elastic() {
       "corrected kernel gradient (Bonet & Lok 1999): F = sum V0_j x_ij (L grad W0)^T, F = R S, "
       "sigma = 2 mu eps + lambda tr(eps) I on eps = S - I - eps_p, P = R sigma, f_i = sum V0_i V0_j "
       "(w_i P_i L_i grad W0_ij - w_j P_j L_j grad W0_ji), each stress weighted by its owner's weight; hourglass control after Ganzenmueller 2015 (eq. 24); von Mises "
-      "plasticity after Mueller et al. 2004; optional Kelvin-Voigt damping. dt <= courant h / c, "
+      "plasticity after Mueller et al. 2004; damping of motion relative to each body's rigid motion, or Kelvin-Voigt. dt <= courant h / c, "
       "c = sqrt((K + 4G/3)/rho). Failure modes: contact with other bodies and walls is not handled; "
       "large tension with few bonds per particle shows zero-energy modes unless hourglass_control is raised.",
       properties, channels, passes);
-  d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN;
-  d.stage_hook = &usph::sdk::hook<&rest_shape_hook>;
+  d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN | 1u << USPH_STAGE_INTEGRATE;
+  d.stage_hook = &usph::sdk::hook<&stage_hook>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   d.create = &usph::sdk::create_state<Instance>;
   d.destroy = &usph::sdk::destroy_state<Instance>;

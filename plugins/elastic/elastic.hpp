@@ -5,6 +5,8 @@
 // stress, forces) and plasticity.cpp (the return rule).
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Dense>
 #include <usph/sdk.hpp>
 
@@ -19,10 +21,15 @@ inline constexpr usph_property_desc properties[] = {
                              "1", 0.3, 0.0, 0.499, USPH_PROP_PER_PARTICLE),
     usph::sdk::real_property("rest_density", "density of the undeformed material: sets the particle mass", "kg/m^3",
                              1000.0, 1.0e-3, 1.0e6, USPH_PROP_PER_PARTICLE),
-    usph::sdk::real_property("damping", "Kelvin-Voigt retardation time tau: a stress tau dsigma/dt on the strain rate "
-                             "in the rotated frame (rigid motion is not damped); a mode of angular frequency omega "
-                             "loses the fraction tau omega / 2 of critical damping", "s", 0.0, 0.0, 10.0,
+    usph::sdk::real_property("damping", "rate gamma at which motion relative to the body's rigid motion decays: "
+                             "each step v -> v_rigid + (v - v_rigid) exp(-w gamma dt); a body (particles joined by "
+                             "bonds) that holds a pinned particle has no rigid motion. Every vibration mode decays "
+                             "as exp(-gamma t / 2); 2 omega damps a mode omega critically", "1/s", 0.0, 0.0, 1.0e6,
                              per_particle),
+    usph::sdk::real_property("kelvin_voigt_time", "Kelvin-Voigt retardation time tau: a stress tau dsigma/dt on the "
+                             "strain rate in the rotated frame (rigid motion is not damped); a mode of angular "
+                             "frequency omega loses the fraction tau omega / 2 of critical damping; costs a step "
+                             "dt <= 0.125 h^2 / (tau c^2)", "s", 0.0, 0.0, 10.0, per_particle),
     usph::sdk::real_property("elastic_limit", "von Mises yield: norm of the deviatoric elastic strain above which "
                              "the material flows plastically; absent: purely elastic", "1", 0.0, 0.0, 10.0,
                              USPH_PROP_DERIVED | per_particle),
@@ -39,6 +46,7 @@ inline constexpr auto youngs_modulus = usph::sdk::scalar_handle(properties, "you
 inline constexpr auto poisson_ratio = usph::sdk::scalar_handle(properties, "poisson_ratio");
 inline constexpr auto rest_density = usph::sdk::scalar_handle(properties, "rest_density");
 inline constexpr auto damping = usph::sdk::scalar_handle(properties, "damping");
+inline constexpr auto kelvin_voigt_time = usph::sdk::scalar_handle(properties, "kelvin_voigt_time");
 inline constexpr auto elastic_limit = usph::sdk::scalar_handle(properties, "elastic_limit");
 inline constexpr auto plastic_limit = usph::sdk::scalar_handle(properties, "plastic_limit");
 inline constexpr auto creep = usph::sdk::scalar_handle(properties, "creep");
@@ -169,10 +177,18 @@ template <int D>
 Mat<D> plastic_return(const Mat<D>& elastic_strain, const Mat<D>& plastic_strain, double limit, double cap,
                       double fraction);
 
-// Per-instance state: what has been reported once.
+// Per-body sums of the damping hook, kept between steps so that it allocates only when the particle count grows.
+struct BodySums {
+  std::vector<int32_t> parent;  // union-find over bonds; -1: not in a body
+  std::vector<int32_t> body;    // dense body index of each root
+  std::vector<double> sums;     // per body: mass, m r, m v, m r x v, inertia (see damping.cpp)
+};
+
+// Per-instance state: what has been reported once, and the damping hook's buffers.
 struct Instance {
   bool warned_no_lists = false;
   double lattice_correction = 0.0;  // |L|_2 of a particle inside a full lattice (0: not computed yet)
+  BodySums bodies;
 };
 
 inline constexpr int solid_state = 1, degenerate_state = 2;
@@ -180,10 +196,12 @@ inline constexpr int solid_state = 1, degenerate_state = 2;
 // step (a lattice corner has 3.0 in 2D, 3.4 in 3D).
 inline constexpr double max_correction_ratio = 4.0;
 
-// The passes and the setup and begin hook.
+// The passes and the hooks.
 void deformation_pass(const usph_pass_context& ctx);
 void force_pass(const usph_pass_context& ctx);
 void plastic_flow_pass(const usph_pass_context& ctx);
 void update_rest_shape(const usph_pass_context& ctx);
+// The integrate-stage hook: motion relative to each body's rigid motion decays at the rate `damping`.
+void damp_relative_motion(const usph_pass_context& ctx);
 
 }  // namespace usph_elastic

@@ -1,6 +1,6 @@
 // The SDK's pair-pass helpers (neighbors.hpp, handles.hpp) on a hand-built pass context: minimum-image offsets
 // and no z lane in 2D, the blocked form summing to the same as the plain loop, the pair weight's properties, and
-// typed handles reading the entries their names say.
+// typed handles reading the entries their names say, and ABI 1.2's pinned flag and period origin.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -150,6 +150,37 @@ TEST(SdkHandles, ReadTheEntriesTheirNamesSay) {
   EXPECT_EQ(r.count(0), 1);
   EXPECT_EQ(r.count(1), 2);
   EXPECT_EQ(r.at()[r.begin(1) + 1], 1);
+}
+
+// ABI 1.2's pinned array, read through usph::sdk::pinned: the flag where the context is large enough to hold it, and
+// false from an older host's smaller context (whatever lies past its end) or a NULL array.
+TEST(SdkPinned, ReadsTheFlagOnlyFromAContextThatHasIt) {
+  const int32_t pins[2] = {0, 1};
+  usph_pass_context c{};
+  c.struct_size = sizeof(usph_pass_context);
+  c.pinned = pins;
+  EXPECT_FALSE(usph::sdk::pinned(c, 0));
+  EXPECT_TRUE(usph::sdk::pinned(c, 1));
+  c.struct_size = uint32_t(offsetof(usph_pass_context, pinned));
+  EXPECT_FALSE(usph::sdk::pinned(c, 1));
+  c.struct_size = sizeof(usph_pass_context);
+  c.pinned = nullptr;
+  EXPECT_FALSE(usph::sdk::pinned(c, 1));
+}
+
+// ABI 1.2's period_origin, through usph::sdk::wrap: into [origin, origin + period) on a periodic axis, as the host
+// wraps; unchanged on a bounded axis or from an older host's smaller context.
+TEST(SdkWrap, WrapsIntoThePeriodicIntervalAsTheHostDoes) {
+  usph_pass_context c{};
+  c.struct_size = sizeof(usph_pass_context);
+  c.period[0] = 2.0;
+  c.period_origin[0] = -1.0;
+  EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 0, 1.5), -0.5);
+  EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 0, -1.25), 0.75);
+  EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 0, -1.0), -1.0);
+  EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 1, 7.0), 7.0);
+  c.struct_size = uint32_t(offsetof(usph_pass_context, period_origin));
+  EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 0, 1.5), 1.5);
 }
 
 }  // namespace

@@ -68,40 +68,43 @@ TEST(OscillatingPlateFine, PeriodMatchesPlateTheoryFine) {
   plate(0.002, 10, 0.03);
 }
 
-// The tip's mean deflection over whole first-mode periods (an undamped plate released straight under gravity swings
-// about its static shape) against Euler-Bernoulli w L^4 / (8 E' I). Kelvin-Voigt damping would settle it only at a
-// prohibitive step (plugins/elastic/README.md), so the swing is averaged instead.
-void cantilever(double spacing, int periods, double tolerance) {
+namespace {
+
+// The tip's settled deflection (the scene's damping, 160 1/s, damps the first mode critically) against
+// Euler-Bernoulli w L^4 / (8 E' I), and the tip at rest by then.
+void cantilever(double spacing, double tolerance) {
   auto run = validation::load(examples + "cantilever.yaml", spacing);
   auto& sim = *run->sim;
   sim.setup();
   const int64_t tip = validation::nearest_id(sim, 0.2 - 0.5 * spacing, 0.5 * spacing);
   const double y0 = sim.particles().x(1)[validation::index_of(sim, tip)];
   const double nu = 0.3975, E = 2e7 / (1.0 - nu * nu), expected = 1.5 * 1000.0 * 9.81 * std::pow(0.2, 4) / (E * 0.02 * 0.02);
-  const double T1 = 0.2541 / std::sqrt(10.0), sample = T1 / 200.0;
-  double sum = 0.0, lowest = 0.0;
-  int n = 0;
-  for (int k = 1; k <= 200 * periods; ++k) {
-    sim.advance_to(k * sample);
-    const double dy = sim.particles().x(1)[validation::index_of(sim, tip)] - y0;
-    sum += dy, ++n, lowest = std::min(lowest, dy);
+  double lowest = 0.0;
+  for (int k = 1; k <= 250; ++k) {
+    sim.advance_to(k * 1e-3);
+    lowest = std::min(lowest, sim.particles().x(1)[validation::index_of(sim, tip)] - y0);
   }
-  const double mean = -sum / n;
-  std::printf("cantilever: d = %g m (%.0f particles across), %lld steps, mean tip deflection over %d periods %.4f mm "
-              "(Euler-Bernoulli %.4f mm, error %+.2f %%), deepest %.4f mm\n", spacing, 0.02 / spacing,
-              static_cast<long long>(sim.steps()), periods, 1e3 * mean, 1e3 * expected,
-              100.0 * (mean - expected) / expected, -1e3 * lowest);
-  EXPECT_NEAR(mean, expected, tolerance * expected);
+  const int32_t i = validation::index_of(sim, tip);
+  const double settled = y0 - sim.particles().x(1)[i], speed = std::hypot(sim.particles().v(0)[i], sim.particles().v(1)[i]);
+  std::printf("cantilever: d = %g m (%.0f particles across), %lld steps, tip deflection at 0.25 s %.4f mm "
+              "(Euler-Bernoulli %.4f mm, error %+.2f %%), deepest %.4f mm, tip speed %.2e m/s\n", spacing, 0.02 / spacing,
+              static_cast<long long>(sim.steps()), 1e3 * settled, 1e3 * expected,
+              100.0 * (settled - expected) / expected, -1e3 * lowest, speed);
+  EXPECT_NEAR(settled, expected, tolerance * expected);
+  // Settled: the tip moves less than a thousandth of the deflection per period of the first mode.
+  EXPECT_LT(speed * 0.0804, 1e-3 * expected);
 }
 
-// Coarse: 5 particles across, within 20 % (the corrected-gradient plate is too soft in bending at this resolution:
-// +15 % measured; the 5 % gate is the fine test's).
-TEST(Cantilever, StaticDeflectionMatchesEulerBernoulliCoarse) { cantilever(0.004, 4, 0.20); }
+}  // namespace
 
-// Fine: 16 particles across, four periods (about 7 minutes): within 5 % (+4.1 % measured; at 10 across +5.8 %).
+// Coarse: 5 particles across, within 15 % (the corrected-gradient plate is too soft in bending at this resolution:
+// +10.4 % measured; the gate is set after measuring, the 5 % gate is the fine test's).
+TEST(Cantilever, StaticDeflectionMatchesEulerBernoulliCoarse) { cantilever(0.004, 0.15); }
+
+// Fine: 16 particles across (about 4 minutes): within 5 % (+2.4 % measured).
 TEST(CantileverFine, StaticDeflectionMatchesEulerBernoulliFine) {
   if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
-  cantilever(0.00125, 4, 0.05);
+  cantilever(0.00125, 0.05);
 }
 
 namespace {
@@ -265,6 +268,63 @@ TEST(ElasticSpin, FreeSpinningSquareKeepsItsShapeAndEnergy) {
   EXPECT_LT(worst_drift, 0.01);
   EXPECT_NEAR(l1, l0, 1e-9 * std::abs(l0));
   EXPECT_LT(rms, 0.1 * 0.02);
+}
+
+namespace {
+// Kinetic energy of the motion relative to the body's rigid motion: KE - M |V|^2 / 2 - L^2 / (2 I) (2D, one body),
+// about the positions at the middle of the last step, x - dt v / 2 (about which symplectic Euler's v is rigid).
+double internal_kinetic_energy(const usph::core::Simulation& sim) {
+  const auto& ps = sim.particles();
+  const double* m = ps.channel(ps.mass).reals();
+  const double h = 0.5 * sim.last_dt();
+  auto x = [&](int a, int32_t i) { return ps.x(a)[i] - h * ps.v(a)[i]; };
+  double M = 0.0, px = 0.0, py = 0.0, cx = 0.0, cy = 0.0, I = 0.0, l = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    M += m[i], px += m[i] * ps.v(0)[i], py += m[i] * ps.v(1)[i], cx += m[i] * x(0, i), cy += m[i] * x(1, i);
+  cx /= M, cy /= M;
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    I += m[i] * (std::pow(x(0, i) - cx, 2) + std::pow(x(1, i) - cy, 2));
+    l += m[i] * ((x(0, i) - cx) * ps.v(1)[i] - (x(1, i) - cy) * ps.v(0)[i]);
+  }
+  return validation::kinetic_energy(sim) - 0.5 * (px * px + py * py) / M - 0.5 * l * l / I;
+}
+
+double momentum_y(const usph::core::Simulation& sim) {
+  const auto& ps = sim.particles();
+  const double* m = ps.channel(ps.mass).reals();
+  double p = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i) p += m[i] * ps.v(1)[i];
+  return p;
+}
+}  // namespace
+
+// `damping` acts on motion relative to the body's rigid motion: a spinning square thrown up under gravity keeps its
+// fall (momentum y = p0 - M g t to 1e-9 of M g t) and its spin (angular momentum to 1e-9), while its vibration
+// (the breathing the centrifugal stretch starts) decays: its kinetic energy after 1 s under a thousandth of its peak
+// (measured: from 2.4e-3 J/m to round-off, 1e-12).
+TEST(ElasticDamping, DampsVibrationButNotTheFallOrTheSpin) {
+  auto run = validation::load(scenes + "elastic_damped_spin_fall.yaml", 0.02);
+  auto& sim = *run->sim;
+  sim.setup();
+  const auto& ps = sim.particles();
+  double M = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i) M += ps.channel(ps.mass).reals()[i];
+  const double p0 = momentum_y(sim), l0 = angular_momentum(sim);
+  double peak = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    sim.advance_to(0.01 * k);
+    peak = std::max(peak, internal_kinetic_energy(sim));
+  }
+  const double end = internal_kinetic_energy(sim), p1 = momentum_y(sim), l1 = angular_momentum(sim);
+  const double fall = M * 9.81 * sim.time();
+  std::printf("damped spinning square: %lld steps, momentum y %.6g -> %.6g (expected %.6g, error %.2e of M g t), "
+              "angular momentum %.6g -> %.6g (%.2e relative), vibration kinetic energy peak %.3e J/m, at 1 s %.3e\n",
+              static_cast<long long>(sim.steps()), p0, p1, p0 - fall, (p1 - (p0 - fall)) / fall, l0, l1,
+              (l1 - l0) / l0, peak, end);
+  EXPECT_NEAR(p1, p0 - fall, 1e-9 * fall);
+  EXPECT_NEAR(l1, l0, 1e-9 * std::abs(l0));
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(std::abs(end), 1e-3 * peak);
 }
 
 // An elastic weight that rises after setup in a scene without neighbor lists: nothing is captured, and the plugin

@@ -15,8 +15,8 @@
  * hooks, max_dt, create and destroy are called from one thread at a time.
  *
  * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d and usph_behavior_desc.summary, names
- * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE. A 1.0 plugin
- * loads unchanged (the host zero-fills what it lacks).
+ * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE; 1.2 appends
+ * usph_pass_context.pinned and period_origin. A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -62,7 +62,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 1
+#define USPH_ABI_MINOR 2
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -242,6 +242,12 @@ typedef struct usph_pass_context {
 
   const struct usph_host_api* host;
   void* host_context; /* opaque; pass it back to host functions */
+
+  /* 1.2: 1 where the host holds the particle in place (a `pinned` set: zero velocity after integrate), else 0;
+   * never NULL from a 1.2 host. Read it through usph::sdk::pinned, which checks struct_size. */
+  const int32_t* pinned;
+  usph_real period_origin[3]; /* 1.2: where each periodic axis starts: the host wraps x into
+                                 [period_origin, period_origin + period) */
 } usph_pass_context;
 
 typedef usph_status (*usph_kernel_fn)(const usph_pass_context* ctx);

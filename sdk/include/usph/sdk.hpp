@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -194,6 +195,19 @@ inline double property(const usph_pass_context& ctx, uint32_t k, int32_t i, int 
 
 inline double weight(const usph_pass_context& ctx, int32_t i) {
   return ctx.weight.data[int64_t(i) * ctx.weight.stride];
+}
+
+// x wrapped into the periodic axis a as the host wraps it, [origin, origin + period) (ABI 1.2); x on a
+// non-periodic axis, or from an older host's smaller context, unchanged.
+inline double wrap(const usph_pass_context& ctx, int a, double x) {
+  if (ctx.period[a] <= 0.0 || ctx.struct_size < offsetof(usph_pass_context, period_origin) + sizeof(ctx.period_origin))
+    return x;
+  return x - ctx.period[a] * std::floor((x - ctx.period_origin[a]) / ctx.period[a]);
+}
+
+// Whether the host holds particle i in place (ABI 1.2; false from an older host's smaller context).
+inline bool pinned(const usph_pass_context& ctx, int32_t i) {
+  return ctx.struct_size >= offsetof(usph_pass_context, pinned) + sizeof(ctx.pinned) && ctx.pinned && ctx.pinned[i];
 }
 
 // Calls f(i, w) for the particles of the kernel's range that carry this behavior (weight w > 0): pair-pass
