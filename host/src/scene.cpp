@@ -440,6 +440,26 @@ std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, d
   return out;
 }
 
+namespace {
+// A behavior with a per-cluster pass (rigid) makes one body of each set that carries it: a body of one particle has
+// no orientation.
+void check_cluster_size(const SceneSpec& scene, const SetSpec& ss, size_t particles) {
+  if (particles >= 2) return;
+  for (const auto& u : ss.behaviors)
+    for (const auto& bs : scene.behaviors) {
+      if (bs.name != u.name || !bs.loaded) continue;
+      const usph_behavior_desc& d = bs.loaded->desc;
+      for (uint32_t p = 0; p < d.pass_count; ++p)
+        if (d.passes[p].kind == USPH_PASS_CLUSTER)
+          throw SceneError(scene.file.string() + ":" + std::to_string(ss.shape.pos.line) + ":" +
+                           std::to_string(ss.shape.pos.column) + ": error: set '" + ss.name + "' carries '" +
+                           bs.name + "' (plugin '" + d.id + "': one body per set) but its shape holds " +
+                           std::to_string(particles) + " particle at particle_spacing " +
+                           std::to_string(scene.spacing) + " m (expected at least 2: a larger shape or a finer spacing)");
+    }
+}
+}  // namespace
+
 std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   core::SimulationSettings s;
   s.dimensions = scene.dimensions;
@@ -475,6 +495,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
       throw SceneError(scene.file.string() + ":" + std::to_string(ss.shape.pos.line) + ":" +
                        std::to_string(ss.shape.pos.column) + ": error: the shape of set '" + ss.name +
                        "' holds no particle at particle_spacing " + std::to_string(scene.spacing) + " m");
+    check_cluster_size(scene, ss, points.size());
     sim->add_particles(set_index[k], points, initial_velocities(scene, ss, points), pin_flags(scene, ss, points));
   }
   for (size_t k = 0; k < scene.sets.size(); ++k) {

@@ -106,6 +106,8 @@ const std::vector<std::string> error_scenes = {
     "heat_capacity_zero",            // heat_capacity must be > 0
     "elastic_poisson_ratio_half",    // nu = 0.5 (incompressible) is outside [0, 0.499]
     "elastic_youngs_modulus_zero",   // E must be > 0
+    "rigid_set_of_one_particle",     // one body per set: a body needs at least 2 particles
+    "rigid_rest_density_zero",       // a body needs mass
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -1,0 +1,183 @@
+// Contact through the particles: linear spring-dashpots with Coulomb friction and tangential history after Cundall &
+// Strack 1979 (Geotechnique 29, 47-65), for a rigid particle i against
+//  - another rigid body's particle j closer than the spacing d (pairwise, along n = x_ij / r, overlap d - r);
+//  - a static boundary, as one smooth wall: normal n = the direction of sum_j W(r_ij) x_ij over the boundary
+//    neighbors within H, distance s = min_j x_ij . n (exact above a flat lattice wall whatever the lateral offset,
+//    where pairwise contacts would make a washboard of its particles), overlap d - s.
+// For an overlap delta and the normal relative speed v_n:
+//   k = m_eff (c / d)^2,  c_n = 2 zeta sqrt(k m_eff),  zeta = -ln e / sqrt(pi^2 + ln^2 e)
+//   f_n = max(0, k delta - c_n v_n),  f_t = -k_t xi - c_t v_t with |f_t| <= mu f_n,  k_t = 2/7 k, c_t = 2/7 c_n
+// m_eff = m_i m_j / (m_i + m_j) (m_i against a wall), c the contact speed, e the restitution, mu the friction (the
+// mean of both sides' between bodies). xi, the tangential displacement accumulated while a contact lasts, holds a
+// body at rest on a slope below atan mu; it advances only at the end of an accepted step (xi += v_t dt, turned into
+// the current tangent plane, capped at |k_t xi| = mu k delta), so a retried step sees the same forces. Between
+// bodies the force is gathered on both sides with equal and opposite terms, with up to 8 partners' history per
+// particle (rigid_contact_partner / rigid_contact_shear_x, _y, _z).
+#include <cmath>
+
+#include "rigid.hpp"
+
+namespace usph_rigid {
+namespace {
+
+constexpr double tangential_ratio = 2.0 / 7.0;
+
+struct Spring {
+  double k, cn, mu;
+};
+
+bool is_wall(const usph_pass_context& ctx, int32_t j) { return ctx.set_is_boundary[ctx.set_index[j]] != 0; }
+
+// Whether j is a particle of another rigid body.
+bool other_body(const usph_pass_context& ctx, int32_t i, int32_t j) {
+  return !is_wall(ctx, j) && usph::sdk::weight(ctx, j) > 0.0 && ctx.set_index[j] != ctx.set_index[i];
+}
+
+Spring spring(const usph_pass_context& ctx, int32_t i, int32_t j) {
+  const bool wall = j < 0;
+  auto mean = [&](usph::sdk::ScalarProperty h) {
+    return wall ? usph::sdk::get(ctx, h, i) : 0.5 * (usph::sdk::get(ctx, h, i) + usph::sdk::get(ctx, h, j));
+  };
+  const double mi = ctx.mass[i], m = wall ? mi : mi * ctx.mass[j] / (mi + ctx.mass[j]);
+  const double c = mean(contact_speed), e = mean(restitution), d = ctx.spacing;
+  const double k = m * c * c / (d * d), le = std::log(e);
+  const double zeta = -le / std::sqrt(M_PI * M_PI + le * le);
+  return {k, 2.0 * zeta * std::sqrt(k * m), mean(friction)};
+}
+
+Eigen::Vector3d velocity(const usph_pass_context& ctx, int32_t i) {
+  return {ctx.velocity[0][i], ctx.velocity[1][i], ctx.velocity[2][i]};
+}
+
+// Slot of partner j in i's history, or -1.
+int slot_of(const usph_pass_context& ctx, int32_t i, int32_t j) {
+  for (uint32_t s = 0; s < slots; ++s)
+    if (usph::sdk::data(ctx, partner, s)[i] == j) return int(s);
+  return -1;
+}
+
+Eigen::Vector3d stored(const usph_pass_context& ctx, const usph::sdk::ChannelHandle<usph_real>* h, int32_t i,
+                       uint32_t s) {
+  return {usph::sdk::data(ctx, h[0], s)[i], usph::sdk::data(ctx, h[1], s)[i], usph::sdk::data(ctx, h[2], s)[i]};
+}
+Eigen::Vector3d pair_shear(const usph_pass_context& ctx, int32_t i, int s) {
+  return s < 0 ? Eigen::Vector3d::Zero() : stored(ctx, shear, i, uint32_t(s));
+}
+Eigen::Vector3d wall_xi(const usph_pass_context& ctx, int32_t i) {
+  return {usph::sdk::data(ctx, wall_shear, 0)[i], usph::sdk::data(ctx, wall_shear, 1)[i],
+          usph::sdk::data(ctx, wall_shear, 2)[i]};
+}
+
+// The spring-dashpot force for overlap delta, normal n, relative velocity v and history xi (zero when apart).
+Eigen::Vector3d contact_force(const Spring& p, double delta, const Eigen::Vector3d& n, const Eigen::Vector3d& v,
+                              const Eigen::Vector3d& xi) {
+  const double vn = v.dot(n);
+  const double fn = p.k * delta - p.cn * vn;
+  if (fn <= 0.0) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d ft = -tangential_ratio * (p.k * (xi - xi.dot(n) * n) + p.cn * (v - vn * n));
+  if (const double t = ft.norm(); t > p.mu * fn) ft *= p.mu * fn / t;
+  return fn * n + ft;
+}
+
+// The history after an accepted step: turned into the tangent plane, advanced by v_t dt, capped by friction.
+Eigen::Vector3d advanced(const Spring& p, double delta, const Eigen::Vector3d& n, const Eigen::Vector3d& v,
+                         Eigen::Vector3d xi, double dt) {
+  xi = xi - xi.dot(n) * n + dt * (v - v.dot(n) * n);
+  if (const double t = tangential_ratio * p.k * xi.norm(), cap = p.mu * p.k * delta; t > cap) xi *= cap / t;
+  return xi;
+}
+
+// Calls f(j, n, r) for each particle j of another body that i touches now (r < d).
+template <class F>
+void each_body_contact(const usph_pass_context& ctx, int32_t i, F&& f) {
+  usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
+    if (r <= 0.0 || r >= ctx.spacing || !other_body(ctx, i, j)) return;
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (size_t a = 0; a < x.size(); ++a) n(Eigen::Index(a)) = x[a] / r;
+    f(j, n, r);
+  });
+}
+
+struct Wall {
+  bool near = false;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  double distance = INFINITY;
+};
+
+// The static boundary around i seen as one smooth wall.
+Wall wall_of(const usph_pass_context& ctx, const usph::kernels::Kernel& kernel, int32_t i) {
+  Wall w;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
+    if (!is_wall(ctx, j) || r >= ctx.support) return;
+    for (size_t a = 0; a < x.size(); ++a) sum(Eigen::Index(a)) += kernel.value(r) * x[a];
+    w.near = true;
+  });
+  if (!w.near || sum.norm() == 0.0) return Wall{};
+  w.normal = sum.normalized();
+  usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
+    if (!is_wall(ctx, j) || r >= ctx.support) return;
+    double s = 0.0;
+    for (size_t a = 0; a < x.size(); ++a) s += x[a] * w.normal(Eigen::Index(a));
+    w.distance = std::min(w.distance, s);
+  });
+  return w;
+}
+
+}  // namespace
+
+void clear_contacts(const usph_pass_context& ctx) {
+  for (int32_t i = ctx.begin; i < ctx.end; ++i) {
+    for (uint32_t s = 0; s < slots; ++s) usph::sdk::data(ctx, partner, s)[i] = -1;
+    for (uint32_t a = 0; a < 3; ++a) usph::sdk::data(ctx, wall_shear, a)[i] = 0.0;
+  }
+}
+
+void contact_forces(const usph_pass_context& ctx) {
+  const usph::kernels::Kernel kernel = usph::sdk::kernel_of(ctx);
+  int32_t* count = usph::sdk::data(ctx, contacts);
+  for (int32_t i = ctx.begin; i < ctx.end; ++i) count[i] = 0;
+  usph::sdk::for_each_weighted(ctx, [&](int32_t i, double wi) {
+    Eigen::Vector3d total = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d vi = velocity(ctx, i);
+    each_body_contact(ctx, i, [&](int32_t j, const Eigen::Vector3d& n, double r) {
+      const Eigen::Vector3d f =
+          contact_force(spring(ctx, i, j), ctx.spacing - r, n, vi - velocity(ctx, j), pair_shear(ctx, i, slot_of(ctx, i, j)));
+      if (f.isZero()) return;
+      total += usph::sdk::pair_weight(wi, usph::sdk::weight(ctx, j)) * f;
+      ++count[i];
+    });
+    if (const Wall w = wall_of(ctx, kernel, i); w.near && w.distance < ctx.spacing) {
+      const Eigen::Vector3d f = contact_force(spring(ctx, i, -1), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i));
+      if (!f.isZero()) total += wi * f, ++count[i];
+    }
+    for (uint32_t a = 0; a < ctx.dimensions; ++a) ctx.acceleration[a][i] += total(a) / ctx.mass[i];
+  });
+}
+
+void update_contact_history(const usph_pass_context& ctx) {
+  const usph::kernels::Kernel kernel = usph::sdk::kernel_of(ctx);
+  usph::sdk::for_each_weighted(ctx, [&](int32_t i, double) {
+    int32_t partners[slots];
+    Eigen::Vector3d xis[slots];
+    uint32_t used = 0;
+    const Eigen::Vector3d vi = velocity(ctx, i);
+    each_body_contact(ctx, i, [&](int32_t j, const Eigen::Vector3d& n, double r) {
+      if (used == slots) return;
+      const Eigen::Vector3d xi = pair_shear(ctx, i, slot_of(ctx, i, j));
+      partners[used] = j;
+      xis[used++] = advanced(spring(ctx, i, j), ctx.spacing - r, n, vi - velocity(ctx, j), xi, ctx.dt);
+    });
+    for (uint32_t s = 0; s < slots; ++s) {
+      usph::sdk::data(ctx, partner, s)[i] = s < used ? partners[s] : -1;
+      for (int a = 0; a < 3; ++a) usph::sdk::data(ctx, shear[a], s)[i] = s < used ? xis[s](a) : 0.0;
+    }
+    const Wall w = wall_of(ctx, kernel, i);
+    Eigen::Vector3d xi = Eigen::Vector3d::Zero();
+    if (w.near && w.distance < ctx.spacing)
+      xi = advanced(spring(ctx, i, -1), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i), ctx.dt);
+    for (uint32_t a = 0; a < 3; ++a) usph::sdk::data(ctx, wall_shear, a)[i] = xi(a);
+  });
+}
+
+}  // namespace usph_rigid

@@ -1,0 +1,131 @@
+// Rigid bodies (plugins/rigid): a free body's angular momentum and energy, a stack of boxes at rest, and a box on
+// a slope that stays below the friction angle and slides above it at g (sin theta - mu cos theta).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "rigid_measures.hpp"
+#include "scene_runner.hpp"
+
+namespace {
+
+const std::string examples = std::string(USPH_SOURCE_DIR) + "/examples/scenes/";
+const std::string scenes = std::string(USPH_SOURCE_DIR) + "/tests/validation/scenes/";
+
+// Largest change of any particle's distance to the body's first particles (a rigid body keeps them all).
+double shape_change(const usph::core::Simulation& sim, const std::vector<Eigen::Vector3d>& rest) {
+  const auto& ps = sim.particles();
+  std::vector<Eigen::Vector3d> x(rest.size());
+  for (int32_t i = 0; i < ps.size(); ++i) x[size_t(ps.ids()[i])] = {ps.x(0)[i], ps.x(1)[i], ps.x(2)[i]};
+  double worst = 0.0;
+  for (size_t a = 0; a < 5; ++a)
+    for (size_t b = 0; b < x.size(); ++b)
+      worst = std::max(worst, std::abs((x[a] - x[b]).norm() - (rest[a] - rest[b]).norm()));
+  return worst;
+}
+
+}  // namespace
+
+// A free brick with three different principal moments, spinning and drifting with no forces, over 10^4 steps:
+// angular momentum about its centre to 1e-9 relative, momentum exact, kinetic energy within 1e-6 (the implicit
+// midpoint rotation: 6.6e-9 measured; a first-order update drifted 9.5e-4), and every particle distance to 1e-12 m.
+TEST(RigidFreeBody, KeepsAngularMomentumEnergyAndShape) {
+  auto run = validation::load(scenes + "rigid_free_spin.yaml", 0.02);
+  auto& sim = *run->sim;
+  sim.setup();
+  const auto& ps = sim.particles();
+  std::vector<Eigen::Vector3d> rest(size_t(ps.size()));
+  for (int32_t i = 0; i < ps.size(); ++i) rest[size_t(ps.ids()[i])] = {ps.x(0)[i], ps.x(1)[i], ps.x(2)[i]};
+  const auto s0 = validation::set_motion(sim, 0);
+  double worst_energy = 0.0;
+  while (sim.steps() < 10000) {
+    sim.advance_to(sim.time() + 0.1);
+    worst_energy = std::max(worst_energy, std::abs(validation::set_motion(sim, 0).kinetic - s0.kinetic) / s0.kinetic);
+  }
+  const auto s1 = validation::set_motion(sim, 0);
+  const double dl = (s1.angular - s0.angular).norm() / s0.angular.norm();
+  const double shape = shape_change(sim, rest);
+  std::printf("free brick: %d particles, %lld steps, angular momentum |L| %.6g -> %.6g (change %.2e relative), "
+              "momentum change %.2e, kinetic energy worst drift %.2e, shape change %.2e m\n", int(ps.size()),
+              static_cast<long long>(sim.steps()), s0.angular.norm(), s1.angular.norm(), dl,
+              (s1.momentum - s0.momentum).norm() / s0.momentum.norm(), worst_energy, shape);
+  EXPECT_GE(sim.steps(), 10000);
+  EXPECT_LT(dl, 1e-9);
+  EXPECT_LT((s1.momentum - s0.momentum).norm(), 1e-12 * s0.momentum.norm());
+  EXPECT_LT(worst_energy, 1e-6);
+  EXPECT_LT(shape, 1e-12);
+}
+
+// Three boxes stacked on a floor for 10 s: each stays over the one below (centres within a spacing of the
+// stacked heights, no sideways drift beyond a spacing), no box sinks into the next by half a spacing, and the
+// stack is at rest over the last 5 s: no box centre moves by a hundredth of a spacing. (The particles keep a
+// jitter of about 1e-4 to 4e-3 m/s at contact corners; the largest is printed.)
+TEST(RigidContact, StackOfThreeBoxesStaysStackedForTenSeconds) {
+  auto run = validation::load(examples + "box_stack.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const int sets[3] = {validation::set_index(sim, "bottom"), validation::set_index(sim, "middle"),
+                       validation::set_index(sim, "top")};
+  Eigen::Vector3d start[3], middle[3];
+  for (int b = 0; b < 3; ++b) start[b] = validation::set_motion(sim, sets[b]).centre;
+  double worst_sink = 0.0, worst_drift = 0.0, late_speed = 0.0, late_motion = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    sim.advance_to(0.1 * k);
+    for (int b = 0; b < 3; ++b) {
+      const auto s = validation::set_motion(sim, sets[b]);
+      // Ideal heights: resting exactly one spacing apart (particle centres), i.e. faces touching.
+      worst_sink = std::max(worst_sink, (0.05 + 0.1 * b) - s.centre(1));
+      worst_drift = std::max(worst_drift, std::abs(s.centre(0) - start[b](0)));
+      if (k == 50) middle[b] = s.centre;
+      if (k > 50) late_speed = std::max(late_speed, s.max_speed), late_motion = std::max(late_motion, (s.centre - middle[b]).norm());
+    }
+  }
+  std::printf("box stack: %lld steps to 10 s, deepest sink below the touching heights %.3e m (%.3f d), largest "
+              "sideways drift %.3e m, largest centre motion over the last 5 s %.2e m, largest particle speed then "
+              "%.2e m/s\n", static_cast<long long>(sim.steps()), worst_sink, worst_sink / 0.01, worst_drift,
+              late_motion, late_speed);
+  EXPECT_LT(worst_sink, 0.5 * 0.01);
+  EXPECT_LT(worst_drift, 0.01);
+  EXPECT_LT(late_motion, 0.01 * 0.01);
+}
+
+// A block on a 20 degree slope (tilted gravity) with friction 0.5 (atan 0.5 = 26.6 degrees) stays: its centre
+// moves less than a tenth of a spacing along the slope over 0.5 s after loading.
+TEST(RigidFriction, BlockStaysOnASlopeBelowTheFrictionAngle) {
+  auto run = validation::load(scenes + "rigid_incline_stay.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  sim.advance_to(0.05);
+  const double x0 = validation::set_motion(sim, 0).centre(0);
+  sim.advance_to(0.5);
+  const double moved = validation::set_motion(sim, 0).centre(0) - x0;
+  std::printf("block on a 20 degree slope, friction 0.5: moved %.3e m along it from 0.05 to 0.5 s (%.4f d)\n", moved,
+              moved / 0.01);
+  EXPECT_LT(std::abs(moved), 0.1 * 0.01);
+}
+
+// The same block on a 35 degree slope slides with a = g (sin theta - mu cos theta) = 1.6088 m/s^2 within 5 %: the
+// acceleration from a least-squares parabola through its centre over 0.5-2.5 s.
+TEST(RigidFriction, BlockSlidesAboveTheFrictionAngleAtTheCoulombAcceleration) {
+  auto run = validation::load(scenes + "rigid_incline_slide.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  // Least squares x = a0 + a1 t + a2 t^2 / 2 over samples every 0.05 s.
+  Eigen::MatrixXd A(41, 3);
+  Eigen::VectorXd x(41);
+  int row = 0;
+  for (int k = 10; k <= 50; ++k, ++row) {
+    sim.advance_to(0.05 * k);
+    const double t = sim.time();
+    A.row(row) << 1.0, t, 0.5 * t * t;
+    x(row) = validation::set_motion(sim, 0).centre(0);
+    { const auto m = validation::set_motion(sim, 0); const auto& ps = sim.particles(); const int32_t* cc = ps.channel(*ps.find("rigid_contacts")).ints(); int n=0; for (int32_t i=0;i<ps.size();++i) n += cc[i];
+      std::printf("DBG t %.2f x %.5f y %.6f vx %.4f vy %.2e L %.3e contacts %d\n", t, m.centre(0), m.centre(1), m.momentum(0)/m.mass, m.momentum(1)/m.mass, m.angular(2), n); }
+  }
+  const Eigen::Vector3d fit = A.colPivHouseholderQr().solve(x);
+  const double expected = 9.81 * (std::sin(35.0 * M_PI / 180.0) - 0.5 * std::cos(35.0 * M_PI / 180.0));
+  std::printf("block on a 35 degree slope, friction 0.5: acceleration %.4f m/s^2 (Coulomb %.4f, error %+.2f %%)\n",
+              fit(2), expected, 100.0 * (fit(2) - expected) / expected);
+  EXPECT_NEAR(fit(2), expected, 0.05 * expected);
+}
