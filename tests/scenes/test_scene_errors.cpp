@@ -108,6 +108,7 @@ const std::vector<std::string> error_scenes = {
     "elastic_youngs_modulus_zero",   // E must be > 0
     "rigid_set_of_one_particle",     // one body per set: a body needs at least 2 particles
     "rigid_rest_density_zero",       // a body needs mass
+    "sand_friction_angle_90",        // the friction angle must be below 90 degrees
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

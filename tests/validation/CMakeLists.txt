@@ -1,11 +1,11 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid)
+foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USPH_REFDATA_DIR="${USPH_REFDATA_DIR}" USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}")
-  add_dependencies(test_${t} fluid gravity heat elastic rigid)
+  add_dependencies(test_${t} fluid gravity heat elastic rigid sand)
 endforeach()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(test_elastic PRIVATE Eigen3::Eigen)
@@ -20,18 +20,23 @@ add_test(NAME validation_heat COMMAND test_heat)
 add_test(NAME validation_elastic_coarse COMMAND test_elastic --gtest_filter=-*Fine.*)
 add_test(NAME validation_candle_coarse COMMAND test_candle)
 add_test(NAME validation_rigid_coarse COMMAND test_rigid --gtest_filter=-*Fine.*)
+add_test(NAME validation_sand_coarse COMMAND test_sand --gtest_filter=-*Fine.*)
 set_tests_properties(validation_hydrostatic_coarse validation_dambreak_coarse validation_timeline_coarse
   validation_fluid_parameters validation_dfsph_coarse validation_heat validation_elastic_coarse validation_candle_coarse
-  validation_rigid_coarse PROPERTIES
+  validation_rigid_coarse validation_sand_coarse PROPERTIES
   LABELS validation TIMEOUT 600)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_dambreak_fine COMMAND test_dambreak --gtest_filter=DamBreakFine.*)
 add_test(NAME validation_timeline_fine COMMAND test_timeline_scenes --gtest_filter=LayeredFluidsFine.*)
 add_test(NAME validation_elastic_fine COMMAND test_elastic --gtest_filter=*Fine.*)
 add_test(NAME validation_candle_fine COMMAND test_candle)
+add_test(NAME validation_rigid_fine COMMAND test_rigid --gtest_filter=*Fine.*)
+add_test(NAME validation_sand_fine COMMAND test_sand --gtest_filter=*Fine.*)
 add_test(NAME validation_dambreak_sensitivity COMMAND test_dambreak --gtest_filter=DamBreakFineSensitivity.*)
 set_tests_properties(validation_hydrostatic_fine validation_dambreak_fine validation_timeline_fine
-  validation_dambreak_sensitivity validation_elastic_fine validation_candle_fine PROPERTIES LABELS validation_fine
+  validation_dambreak_sensitivity validation_elastic_fine validation_candle_fine validation_rigid_fine
+  validation_sand_fine PROPERTIES
+  LABELS validation_fine
   ENVIRONMENT USPH_FINE=1 TIMEOUT 3600)
 add_test(NAME validation_dambreak_front_chart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dambreak_front_chart.py)
 set_tests_properties(validation_dambreak_front_chart PROPERTIES LABELS validation TIMEOUT 120)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "rigid_measures.hpp"
 #include "scene_runner.hpp"
@@ -67,7 +68,7 @@ TEST(RigidContact, StackOfThreeBoxesStaysStackedForTenSeconds) {
   sim.setup();
   const int sets[3] = {validation::set_index(sim, "bottom"), validation::set_index(sim, "middle"),
                        validation::set_index(sim, "top")};
-  Eigen::Vector3d start[3], middle[3];
+  Eigen::Vector3d start[3], middle[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   for (int b = 0; b < 3; ++b) start[b] = validation::set_motion(sim, sets[b]).centre;
   double worst_sink = 0.0, worst_drift = 0.0, late_speed = 0.0, late_motion = 0.0;
   for (int k = 1; k <= 100; ++k) {
@@ -128,4 +129,108 @@ TEST(RigidFriction, BlockSlidesAboveTheFrictionAngleAtTheCoulombAcceleration) {
   std::printf("block on a 35 degree slope, friction 0.5: acceleration %.4f m/s^2 (Coulomb %.4f, error %+.2f %%)\n",
               fit(2), expected, 100.0 * (fit(2) - expected) / expected);
   EXPECT_NEAR(fit(2), expected, 0.05 * expected);
+}
+
+// The one solid-fluid coupling conserves momentum: a rigid body moving through water at rest in a periodic box
+// (no walls, no gravity): total momentum of water and body constant to 1e-9 relative over 1,000 steps, while the
+// body hands a real share of it to the water.
+TEST(RigidFluidCoupling, TotalMomentumIsConstantOverAThousandSteps) {
+  auto run = validation::load(scenes + "rigid_fluid_momentum.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const int body = validation::set_index(sim, "body");
+  const Eigen::Vector3d p0 = validation::set_motion(sim, -1).momentum, b0 = validation::set_motion(sim, body).momentum;
+  double worst = 0.0;
+  while (sim.steps() < 1000) {
+    sim.advance_to(sim.time() + 0.001);
+    worst = std::max(worst, (validation::set_motion(sim, -1).momentum - p0).norm() / p0.norm());
+  }
+  const Eigen::Vector3d b1 = validation::set_motion(sim, body).momentum;
+  std::printf("rigid body in water (periodic box): %lld steps to %.3f s, total momentum (%.6g, %.6g) kg m/s per m, "
+              "largest relative change %.2e; the body's momentum (%.4g, %.4g) -> (%.4g, %.4g)\n",
+              static_cast<long long>(sim.steps()), sim.time(), p0(0), p0(1), worst, b0(0), b0(1), b1(0), b1(1));
+  EXPECT_GE(sim.steps(), 1000);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(b1.norm(), 0.9 * b0.norm()) << "the body gave the water no momentum: no coupling";
+}
+
+namespace {
+
+bool fine() { return std::getenv("USPH_FINE") != nullptr; }
+
+// The water's surface far from the plank (mean top of the fluid columns at |x| > 0.5 m, plus d/2) minus the
+// plank's bottom (its centre of mass minus half its 0.2 m height: upright, as the test checks).
+double draft(const usph::core::Simulation& sim, int box, double d) {
+  const auto& ps = sim.particles();
+  double top_left = -INFINITY, top_right = -INFINITY;
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    if (ps.sets()[i] == box || sim.sets()[size_t(ps.sets()[i])].boundary) continue;
+    const double x = ps.x(0)[i], y = ps.x(1)[i];
+    if (x < -0.5) top_left = std::max(top_left, y);
+    if (x > 0.5) top_right = std::max(top_right, y);
+  }
+  return 0.5 * (top_left + top_right) + 0.5 * d - (validation::set_motion(sim, box).centre(1) - 0.1);
+}
+
+// How far the plank leans: its particles' height range over the upright one (0.2 m - d).
+double lean(const usph::core::Simulation& sim, int box, double d) {
+  const auto& ps = sim.particles();
+  double lo = INFINITY, hi = -INFINITY;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == box) lo = std::min(lo, ps.x(1)[i]), hi = std::max(hi, ps.x(1)[i]);
+  return hi - lo - (0.2 - d);
+}
+
+void floats_at_the_archimedes_draft(double density, double spacing) {
+  auto run = validation::load(scenes + "floating_box_" + std::to_string(int(density)) + ".yaml", spacing);
+  auto& sim = *run->sim;
+  sim.setup();
+  const int box = validation::set_index(sim, "box");
+  const double expected = density / 1000.0 * 0.2, end = 4.0;
+  sim.advance_to(end - 1.0);
+  double sum = 0.0, lo = INFINITY, hi = -INFINITY;
+  int n = 0;
+  for (int k = 1; k <= 100; ++k, ++n) {
+    sim.advance_to(end - 1.0 + 0.01 * k);
+    const double D = draft(sim, box, spacing);
+    sum += D, lo = std::min(lo, D), hi = std::max(hi, D);
+  }
+  const double mean = sum / n, tilt = lean(sim, box, spacing);
+  std::printf("floating plank %.0f kg/m^3: d = %g m, %lld steps, draft over the last second %.4f m (range %.4f-%.4f), "
+              "Archimedes %.4f m, error %+.4f m (%.2f d); lean at the end %.4f m\n", density, spacing,
+              static_cast<long long>(sim.steps()), mean, lo, hi, expected, mean - expected, (mean - expected) / spacing,
+              tilt);
+  EXPECT_NEAR(mean, expected, spacing);
+  EXPECT_LT(tilt, 0.5 * spacing) << "the plank did not float upright";
+}
+
+void neutral_box_stays(double spacing) {
+  auto run = validation::load(scenes + "floating_box_1000.yaml", spacing);
+  auto& sim = *run->sim;
+  sim.setup();
+  const int box = validation::set_index(sim, "box");
+  const double y0 = validation::set_motion(sim, box).centre(1);
+  double worst = 0.0;
+  for (int k = 1; k <= 60; ++k) {
+    sim.advance_to(0.05 * k);
+    worst = std::max(worst, std::abs(validation::set_motion(sim, box).centre(1) - y0));
+  }
+  std::printf("neutral plank 1000 kg/m^3: d = %g m, %lld steps, largest rise or sink over 3 s %.4f m (%.2f d)\n", spacing,
+              static_cast<long long>(sim.steps()), worst, worst / spacing);
+  EXPECT_LT(worst, spacing);
+}
+
+}  // namespace
+
+// Floating: planks (0.6 x 0.2 m) of 500 and 800 kg/m^3 settle upright to the draft (rho_b / rho_f) H_b within a
+// spacing (mean over the last of 4 s); one of the water's density neither rises nor sinks by a spacing over 3 s.
+// Coarse: 10 particles across the plank's height; fine: 20.
+TEST(RigidFloating, HalfDensityBoxFloatsAtTheArchimedesDraft) { floats_at_the_archimedes_draft(500, 0.02); }
+TEST(RigidFloating, BoxOfDensity800FloatsAtTheArchimedesDraft) { floats_at_the_archimedes_draft(800, 0.02); }
+TEST(RigidFloating, BoxOfTheWatersDensityNeitherRisesNorSinks) { neutral_box_stays(0.02); }
+TEST(RigidFloatingFine, BoxesFloatAtTheArchimedesDraftFine) {
+  if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
+  floats_at_the_archimedes_draft(500, 0.01);
+  floats_at_the_archimedes_draft(800, 0.01);
+  neutral_box_stays(0.01);
 }
