@@ -9,6 +9,7 @@ scene:
   end: 1.5
   fps: 50
   particle_spacing: 0.004
+  max_speed: 10           # m/s: the collapse reaches about 2; faster means the run blew up
   output: {dir: out/granular_collapse}
 behaviors:
   gravity: {plugin: gravity, g: [0, -9.81]}

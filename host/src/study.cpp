@@ -1,5 +1,6 @@
 #include "study.hpp"
 
+#include "granular_runout.hpp"
 #include "plate_period.hpp"
 #include "release_delay.hpp"
 
@@ -48,6 +49,10 @@ struct Study {
   // measure plate_period: the plate's free length and thickness (m), and the probe particle's position.
   double plate_length = 0.0, plate_thickness = 0.0;
   std::array<double, 3> probe{};
+  // measure granular_runout: the sand set, its column width L0 (m, standing on [0, L0]) and the reference
+  // normalised runout the error is taken against.
+  std::string runout_set;
+  double column_width = 0.0, runout_reference = 0.0;
   int threads = 0;
   fs::path out;
   std::vector<Axis> grid;
@@ -108,6 +113,20 @@ void parse_plate_period(Study& st, const YAML::Node& s, const std::string& f, Nu
   for (size_t a = 0; a < p.size(); ++a) st.probe[a] = number(p[a], "probe");
 }
 
+template <class Number>
+void parse_granular_runout(Study& st, const YAML::Node& s, const std::string& f, Number number) {
+  for (const char* key : {"runout_set", "column_width", "runout_reference"})
+    if (!s[key])
+      throw SceneError(at(f, s) + "measure granular_runout needs 'runout_set' (the sand set), 'column_width' (m, the "
+                       "column standing on x in [0, column_width]) and 'runout_reference' (the normalised runout the "
+                       "error is taken against), missing '" + key + "'");
+  st.runout_set = s["runout_set"].Scalar();
+  st.column_width = number(s["column_width"], "column_width");
+  st.runout_reference = number(s["runout_reference"], "runout_reference");
+  if (!(st.column_width > 0 && st.runout_reference > 0))
+    throw SceneError(at(f, s["column_width"]) + "'column_width' and 'runout_reference' must be > 0");
+}
+
 Study parse_study(const fs::path& file) {
   Study st;
   st.file = file;
@@ -122,14 +141,16 @@ Study parse_study(const fs::path& file) {
   const YAML::Node s = root["study"];
   const std::vector<std::string> keys{"scene",        "mode",           "measure", "reference", "reference_spacing",
                                       "quantity",     "samples",        "end",     "threshold", "threads",
-                                      "output",       "release_delay",  "plate_length", "plate_thickness", "probe"};
+                                      "output",       "release_delay",  "plate_length", "plate_thickness", "probe",
+                                      "runout_set",   "column_width",   "runout_reference"};
   for (auto it = s.begin(); it != s.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
       std::string msg = at(f, it->first) + "unknown key '" + k + "' in 'study'";
       if (auto near = closest_name(k, keys); !near.empty()) msg += "; did you mean '" + near + "'?";
       throw SceneError(msg + " (expected one of: scene, mode, measure, reference, reference_spacing, quantity, samples, "
-                             "end, threshold, threads, output, release_delay, plate_length, plate_thickness, probe)");
+                             "end, threshold, threads, output, release_delay, plate_length, plate_thickness, probe, runout_set, "
+                             "column_width, runout_reference)");
     }
   }
   if (!s["scene"]) throw SceneError(at(f, s) + "missing required key 'scene' in 'study'");
@@ -142,9 +163,9 @@ Study parse_study(const fs::path& file) {
   if (!s["measure"]) throw SceneError(at(f, s) + "missing required key 'measure' in 'study'");
   st.measure = s["measure"].Scalar();
   if (st.measure != "martin_moyce_front" && st.measure != "hydrostatic_profile" && st.measure != "finer_run" &&
-      st.measure != "plate_period")
+      st.measure != "plate_period" && st.measure != "granular_runout")
     throw SceneError(at(f, s["measure"]) + "unknown measure '" + st.measure +
-                     "' (expected martin_moyce_front, hydrostatic_profile, finer_run or plate_period)");
+                     "' (expected martin_moyce_front, hydrostatic_profile, finer_run, plate_period or granular_runout)");
   if (st.measure == "martin_moyce_front") {
     if (!s["reference"]) throw SceneError(at(f, s) + "measure martin_moyce_front needs 'reference' (a T,Z CSV)");
     st.reference = file.parent_path() / s["reference"].Scalar();
@@ -172,6 +193,7 @@ Study parse_study(const fs::path& file) {
   if (s["threads"]) st.threads = int(number(s["threads"], "threads"));
   if (st.measure == "finer_run") parse_finer_run(st, s, f, number);
   if (st.measure == "plate_period") parse_plate_period(st, s, f, number);
+  if (st.measure == "granular_runout") parse_granular_runout(st, s, f, number);
   st.out = s["output"] ? fs::path(s["output"].Scalar()) : fs::path("out") / ("study_" + st.name);
   const YAML::Node g = root["grid"];
   if (!g.IsMap() || g.size() == 0) throw SceneError(at(f, g) + "'grid' must map settings to lists of values");
@@ -479,6 +501,9 @@ Result run_one(const Study& st, const std::vector<std::string>& values, const St
       const double theory = plate_theory_period(scene, st.plate_length, st.plate_thickness);
       r.error = std::abs(oscillation_period(*sim, st.probe, 1, end) - theory) / theory;
     }
+    else if (st.measure == "granular_runout")
+      r.error = std::abs(granular_runout(*sim, st.runout_set, st.column_width, end) - st.runout_reference) /
+                st.runout_reference;
     else r.error = finer_run_error(sample_quantity(*sim, st, end), reference);
     r.status = (st.threshold >= 0 && !(r.error <= st.threshold)) ? "inaccurate" : "stable";
   } catch (const core::SimulationError& e) {

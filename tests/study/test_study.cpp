@@ -272,3 +272,33 @@ TEST(Study, PlatePeriodWithoutAProbeNamesTheMissingKey) {
       << r.output;
   fs::remove_all(dir);
 }
+
+// granular_runout: the normalised runout of the sand column against a reference, as test_sand measures it (2.91
+// at 25 particles across H0, so |2.91 - 3| / 3 = 0.03).
+TEST(Study, GranularRunoutMeasuresTheRunoutAgainstItsReference) {
+  const fs::path out = fresh_dir("runout");
+  const Result r = run("study small_granular_runout.yaml --no-charts --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto t = rows(out / "results.csv");
+  ASSERT_EQ(t.size(), 2u) << "header plus one run";
+  const double e = std::stod(t[1][column(t[0], "error")]);
+  std::printf("granular_runout at d = 0.008: error %.4f (runout %.3f or %.3f)\n", e, 3.0 * (1 - e), 3.0 * (1 + e));
+  EXPECT_EQ(t[1][column(t[0], "status")], "stable");
+  EXPECT_NEAR(e, std::abs(2.91 - 3.0) / 3.0, 0.01);
+  fs::remove_all(out);
+}
+
+TEST(Study, GranularRunoutWithoutAColumnWidthNamesTheMissingKey) {
+  const fs::path dir = fresh_dir("runout_bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "study:\n  scene: x.yaml\n  measure: granular_runout\n  runout_set: column\n"
+                                     "  runout_reference: 3.0\ngrid:\n  particle_spacing: [0.1]\n";
+  const Result r = run("study '" + (dir / "bad.yaml").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2:3: error: measure granular_runout needs 'runout_set' (the sand set), "
+                          "'column_width' (m, the column standing on x in [0, column_width]) and 'runout_reference' "
+                          "(the normalised runout the error is taken against), missing 'column_width'"),
+            std::string::npos)
+      << r.output;
+  fs::remove_all(dir);
+}
