@@ -86,3 +86,31 @@ TEST(GranularCollapseFine, RunoutInTheBandAndTheDepositAfterTenSecondsFine) {
   if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
   collapse(0.004, true);
 }
+
+// Sand fading to water by weight (0.6-0.8 s, after the deposit has formed): before, the deposit's front has stopped
+// (it moves under 2 cm from 0.5 to 0.6 s); during the fade the grains' speeds grow smoothly (the largest stays under
+// sqrt(2 g H0), the free-fall speed from the column's height: no jump); after, the liquid runs out beyond the sand's
+// runout by at least half of it.
+TEST(SandToWater, FadingTheSandWeightTurnsTheDepositIntoAFlowingLiquid) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/tests/validation/scenes/sand_to_water.yaml", 0.008);
+  auto& sim = *run->sim;
+  sim.setup();
+  const int column = validation::set_index(sim, "column");
+  sim.advance_to(0.5);
+  const double front_05 = deposit(sim, column, 0.008).runout;
+  sim.advance_to(0.6);
+  const double front_06 = deposit(sim, column, 0.008).runout;
+  double fastest = 0.0;
+  for (int k = 1; k <= 40; ++k) {
+    sim.advance_to(0.6 + 0.005 * k);
+    fastest = std::max(fastest, deposit(sim, column, 0.008).max_speed);
+  }
+  sim.advance_to(1.5);
+  const double front_15 = deposit(sim, column, 0.008).runout;
+  std::printf("sand to water: front %.4f m at 0.5 s, %.4f m at 0.6 s (sand), largest speed during the fade %.3f m/s "
+              "(free fall from H0 %.3f), front %.4f m at 1.5 s (liquid)\n", front_05, front_06, fastest,
+              std::sqrt(2 * 9.81 * 0.2), front_15);
+  EXPECT_LT(front_06 - front_05, 0.02);
+  EXPECT_LT(fastest, std::sqrt(2 * 9.81 * 0.2));
+  EXPECT_GT(front_15 - 0.1, 1.5 * (front_06 - 0.1));
+}
