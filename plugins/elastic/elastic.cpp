@@ -50,7 +50,7 @@ constexpr usph_behavior_desc make_elastic() {
       "sigma = 2 mu eps + lambda tr(eps) I on eps = S - I - eps_p, P = R sigma, f_i = sum V0_i V0_j "
       "(w_i P_i L_i grad W0_ij - w_j P_j L_j grad W0_ji), each stress weighted by its owner's weight; hourglass control after Ganzenmueller 2015 (eq. 24); von Mises "
       "plasticity after Mueller et al. 2004; damping of motion relative to each body's rigid motion, or Kelvin-Voigt. dt <= courant h / c, "
-      "c = sqrt((K + 4G/3)/rho). Failure modes: contact with other bodies and walls is not handled; "
+      "c = sqrt((K + 4G/3)/rho). Failure modes: no contact of its own (give the set the contact behavior); "
       "large tension with few bonds per particle shows zero-energy modes unless hourglass_control is raised.",
       properties, channels, passes);
   d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN | 1u << USPH_STAGE_INTEGRATE;

@@ -12,7 +12,7 @@
 // body at rest on a slope below atan mu; it advances only at the end of an accepted step (xi += v_t dt, turned into
 // the current tangent plane, capped at |k_t xi| = mu k delta), so a retried step sees the same forces. Between
 // bodies the force is gathered on both sides with equal and opposite terms, with up to 8 partners' history per
-// particle (rigid_contact_partner / rigid_contact_shear_x, _y, _z).
+// particle (contact_partner / contact_shear_x, _y, _z).
 #include <cmath>
 
 #include "rigid.hpp"

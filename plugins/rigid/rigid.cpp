@@ -1,4 +1,4 @@
-// rigid: the descriptor, the hooks that capture, drop and commit bodies, and the time-step limit. The method is in
+// rigid: the descriptors (rigid, and contact: rigid's contact alone), the hooks that capture, drop and commit bodies, and the time-step limit. The method is in
 // body.cpp (sums and integration) and contact.cpp (contact); README.md has the equations, parameters and failure
 // modes.
 #include <algorithm>
@@ -69,8 +69,30 @@ constexpr usph_behavior_desc make_rigid() {
   return d;
 }
 
+constexpr usph_pass_desc contact_passes[] = {
+    usph::sdk::pass("clear_contacts", USPH_PASS_PARTICLE, USPH_STAGE_SETUP, &usph::sdk::kernel<&clear_contacts>),
+    usph::sdk::pass("contact", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&contact_forces>),
+    usph::sdk::pass("contact_history", USPH_PASS_PAIR, USPH_STAGE_END, &usph::sdk::kernel<&update_contact_history>),
+};
+
+// The rigid behavior's contact alone, for solids without their own (an elastic body is a set that carries it).
+constexpr usph_behavior_desc make_contact() {
+  usph_behavior_desc d = usph::sdk::behavior(
+      "contact", "1.0.0",
+      "Contact through the particles for solids without their own (elastic bodies): a particle of a set that carries "
+      "contact touches static boundaries (one smooth wall) and the particles of other sets that carry contact, "
+      "closer than the spacing d; spring-dashpot with Coulomb friction and tangential history (Cundall & Strack "
+      "1979), k = m_eff (contact_speed/d)^2, the same law as rigid's. dt <= courant h / contact_speed. Particles "
+      "of one set never touch each other. Failure modes: a set that also carries rigid is pushed twice; bodies "
+      "thinner than two particles can be tunnelled through; rigid bodies are not partners (only other contact sets).",
+      contact_properties, contact_channels, contact_passes);
+  d.max_dt = &usph::sdk::max_dt<&max_dt>;
+  return d;
+}
+
 constexpr usph_behavior_desc rigid = make_rigid();
-const usph_behavior_desc* const behaviors[] = {&rigid};
+constexpr usph_behavior_desc contact = make_contact();
+const usph_behavior_desc* const behaviors[] = {&rigid, &contact};
 constexpr usph_library_desc library = usph::sdk::library("usph-rigid", "1.0.0", behaviors);
 
 }  // namespace
@@ -79,3 +101,4 @@ constexpr usph_library_desc library = usph::sdk::library("usph-rigid", "1.0.0", 
 const usph_library_desc* usph_rigid_entry(uint32_t, uint32_t, const usph_host_api*) { return &usph_rigid::library; }
 USPH_PLUGIN_ENTRY(usph_rigid_entry)
 USPH_ADVERTISE_BEHAVIOR(usph_rigid_entry, rigid)
+USPH_ADVERTISE_BEHAVIOR(usph_rigid_entry, contact)

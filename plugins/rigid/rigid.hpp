@@ -3,8 +3,9 @@
 // and torque in the clusters stage; the body integrates its momentum and angular momentum (quaternion orientation,
 // inertia tensor from the particles) in the integrate stage and moves its particles rigidly. Contact between bodies
 // and with static boundaries is a particle spring-dashpot with Coulomb friction after Cundall & Strack 1979.
-// Tables, handles and the body state shared by rigid.cpp (descriptor, hooks), body.cpp (sums, integration) and
-// contact.cpp (contact forces and their tangential history).
+// Tables, handles and the body state shared by rigid.cpp (descriptors, hooks), body.cpp (sums, integration) and
+// contact.cpp (contact forces and their tangential history), which also serves the `contact` behavior: the same
+// contact for solids without their own (elastic bodies).
 #pragma once
 
 #include <vector>
@@ -15,19 +16,25 @@
 
 namespace usph_rigid {
 
+// The contact laws' properties, first in both tables so that their handles serve the rigid and the contact
+// behavior alike.
+#define USPH_CONTACT_PROPERTIES                                                                                        \
+  usph::sdk::real_property("friction", "Coulomb friction coefficient mu of contacts with other bodies and static "    \
+                           "boundaries (a body rests on a slope up to atan mu)", "1", 0.5, 0.0, 10.0,                 \
+                           USPH_PROP_PER_PARTICLE),                                                                     \
+  usph::sdk::real_property("restitution", "coefficient of restitution e of a contact: the normal dashpot's damping "  \
+                           "ratio is -ln e / sqrt(pi^2 + ln^2 e)", "1", 0.2, 1.0e-3, 1.0, USPH_PROP_PER_PARTICLE),   \
+  usph::sdk::real_property("contact_speed", "sets the contact stiffness k = m_eff (c / d)^2: a contact's period is "  \
+                           "2 pi d / c, a body resting on N particles sinks N g d^2 / c^2, and dt <= courant h / c",  \
+                           "m/s", 20.0, 1.0e-3, 1.0e4, USPH_PROP_PER_PARTICLE)
+
+inline constexpr usph_property_desc contact_properties[] = {USPH_CONTACT_PROPERTIES};
 inline constexpr usph_property_desc properties[] = {
+    USPH_CONTACT_PROPERTIES,
     usph::sdk::real_property("rest_density", "density of the body's material: sets the particle mass", "kg/m^3",
                              1000.0, 1.0e-3, 1.0e6, USPH_PROP_PER_PARTICLE),
-    usph::sdk::real_property("friction", "Coulomb friction coefficient mu of contacts with other bodies and static "
-                             "boundaries (a body rests on a slope up to atan mu)", "1", 0.5, 0.0, 10.0,
-                             USPH_PROP_PER_PARTICLE),
-    usph::sdk::real_property("restitution", "coefficient of restitution e of a contact: the normal dashpot's "
-                             "damping ratio is -ln e / sqrt(pi^2 + ln^2 e)", "1", 0.2, 1.0e-3, 1.0,
-                             USPH_PROP_PER_PARTICLE),
-    usph::sdk::real_property("contact_speed", "sets the contact stiffness k = m_eff (c / d)^2: a contact's period is "
-                             "2 pi d / c, a body resting on N particles sinks N g d^2 / c^2, and dt <= courant h / c",
-                             "m/s", 20.0, 1.0e-3, 1.0e4, USPH_PROP_PER_PARTICLE),
 };
+#undef USPH_CONTACT_PROPERTIES
 inline constexpr auto rest_density = usph::sdk::scalar_handle(properties, "rest_density");
 inline constexpr auto friction = usph::sdk::scalar_handle(properties, "friction");
 inline constexpr auto restitution = usph::sdk::scalar_handle(properties, "restitution");
@@ -37,31 +44,42 @@ inline constexpr auto contact_speed = usph::sdk::scalar_handle(properties, "cont
 inline constexpr uint32_t slots = 8;
 inline constexpr uint32_t kept = USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT;
 
+#define USPH_CONTACT_CHANNELS                                                                                          \
+  usph::sdk::channel("contact_partner", "contact partners of the tangential history (-1: free slot)", "1",             \
+                     USPH_CHANNEL_PARTICLE_INDEX, slots, kept),                                                         \
+  /* A channel holds at most 9 components: one per axis, a component per slot. */                                     \
+  usph::sdk::channel("contact_shear_x", "per slot: accumulated tangential displacement, x", "m", USPH_CHANNEL_REAL,    \
+                     slots, kept),                                                                                      \
+  usph::sdk::channel("contact_shear_y", "per slot: accumulated tangential displacement, y", "m", USPH_CHANNEL_REAL,    \
+                     slots, kept),                                                                                      \
+  usph::sdk::channel("contact_shear_z", "per slot: accumulated tangential displacement, z", "m", USPH_CHANNEL_REAL,    \
+                     slots, kept),                                                                                      \
+  usph::sdk::channel("contact_wall_shear", "accumulated tangential displacement of the contact with static "           \
+                     "boundaries", "m", USPH_CHANNEL_REAL, 3, kept),                                                    \
+  usph::sdk::channel("contact_count", "contacts of this particle: other bodies' particles it touches, plus 1 when "   \
+                     "it touches a static boundary", "1", USPH_CHANNEL_INT32, 1, 0u)
+
+inline constexpr usph_channel_desc contact_channels[] = {USPH_CONTACT_CHANNELS};
 inline constexpr usph_channel_desc channels[] = {
+    USPH_CONTACT_CHANNELS,
     usph::sdk::channel("rigid_offset", "rest offset from the body's centre of mass, in the body frame", "m",
                        USPH_CHANNEL_REAL, 3, kept),
-    usph::sdk::channel("rigid_contact_partner", "contact partners of the tangential history (-1: free slot)", "1",
-                       USPH_CHANNEL_PARTICLE_INDEX, slots, kept),
-    // A channel holds at most 9 components: one per axis, a component per slot.
-    usph::sdk::channel("rigid_contact_shear_x", "per slot: accumulated tangential displacement, x", "m",
-                       USPH_CHANNEL_REAL, slots, kept),
-    usph::sdk::channel("rigid_contact_shear_y", "per slot: accumulated tangential displacement, y", "m",
-                       USPH_CHANNEL_REAL, slots, kept),
-    usph::sdk::channel("rigid_contact_shear_z", "per slot: accumulated tangential displacement, z", "m",
-                       USPH_CHANNEL_REAL, slots, kept),
-    usph::sdk::channel("rigid_wall_shear", "accumulated tangential displacement of the contact with static "
-                       "boundaries", "m", USPH_CHANNEL_REAL, 3, kept),
-    usph::sdk::channel("rigid_contacts", "contacts of this particle: other bodies' particles it touches, plus 1 "
-                       "when it touches a static boundary", "1", USPH_CHANNEL_INT32, 1, 0u),
 };
+#undef USPH_CONTACT_CHANNELS
 inline constexpr auto offset = usph::sdk::channel_handle<usph_real>(channels, "rigid_offset");
-inline constexpr auto partner = usph::sdk::channel_handle<int32_t>(channels, "rigid_contact_partner");
+inline constexpr auto partner = usph::sdk::channel_handle<int32_t>(channels, "contact_partner");
 inline constexpr usph::sdk::ChannelHandle<usph_real> shear[3] = {
-    usph::sdk::channel_handle<usph_real>(channels, "rigid_contact_shear_x"),
-    usph::sdk::channel_handle<usph_real>(channels, "rigid_contact_shear_y"),
-    usph::sdk::channel_handle<usph_real>(channels, "rigid_contact_shear_z")};
-inline constexpr auto wall_shear = usph::sdk::channel_handle<usph_real>(channels, "rigid_wall_shear");
-inline constexpr auto contacts = usph::sdk::channel_handle<int32_t>(channels, "rigid_contacts");
+    usph::sdk::channel_handle<usph_real>(channels, "contact_shear_x"),
+    usph::sdk::channel_handle<usph_real>(channels, "contact_shear_y"),
+    usph::sdk::channel_handle<usph_real>(channels, "contact_shear_z")};
+inline constexpr auto wall_shear = usph::sdk::channel_handle<usph_real>(channels, "contact_wall_shear");
+inline constexpr auto contacts = usph::sdk::channel_handle<int32_t>(channels, "contact_count");
+// contact.cpp serves both behaviors with rigid's handles: the contact tables are the rigid tables' first entries.
+static_assert(usph::sdk::scalar_handle(contact_properties, "contact_speed").index == contact_speed.index &&
+              usph::sdk::scalar_handle(contact_properties, "friction").index == friction.index &&
+              usph::sdk::scalar_handle(contact_properties, "restitution").index == restitution.index);
+static_assert(usph::sdk::channel_handle<int32_t>(contact_channels, "contact_count").index == contacts.index &&
+              usph::sdk::channel_handle<usph_real>(contact_channels, "contact_wall_shear").index == wall_shear.index);
 
 // The state of one body: committed at the end of each accepted step, `next` written by the integrate pass.
 struct Motion {

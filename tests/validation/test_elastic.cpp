@@ -368,3 +368,36 @@ TEST(ElasticTransitions, LateWeightWithNeighborListsCapturesAStressFreeShape) {
   EXPECT_EQ(solid, ps.size());
   EXPECT_LT(worst, 1e-9 * 1e5);
 }
+
+// The contact behavior (the rigid plugin's contact law) gives an elastic body walls: a rubber block released 2 cm
+// above a floor lands and rests on it. At 1.5 s its lowest particles sit within 0.1 d of touching (one spacing above
+// the floor's top particles), no particle ever went below half a spacing above them, and the block is at rest.
+TEST(ElasticContact, BlockDroppedOnAFloorRestsOnItWithTheContactBehavior) {
+  auto run = validation::load(scenes + "elastic_block_on_floor.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const auto& ps = sim.particles();
+  const int block = validation::set_index(sim, "block");
+  const double floor_top = -0.005, d = 0.01;
+  double deepest = INFINITY;
+  auto lowest = [&]() {
+    double y = INFINITY;
+    for (int32_t i = 0; i < ps.size(); ++i)
+      if (ps.sets()[i] == block) y = std::min(y, ps.x(1)[i]);
+    return y;
+  };
+  for (int k = 1; k <= 150; ++k) {
+    sim.advance_to(0.01 * k);
+    deepest = std::min(deepest, lowest());
+  }
+  double speed = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == block) speed = std::max(speed, std::hypot(ps.v(0)[i], ps.v(1)[i]));
+  const double gap = lowest() - floor_top;
+  std::printf("rubber block on a floor: %lld steps, lowest particle %.4f d above the floor's top particles at 1.5 s "
+              "(touching: 1 d), deepest %.4f d, largest speed %.2e m/s\n", static_cast<long long>(sim.steps()),
+              gap / d, (deepest - floor_top) / d, speed);
+  EXPECT_NEAR(gap, d, 0.1 * d);
+  EXPECT_GT(deepest - floor_top, 0.5 * d);
+  EXPECT_LT(speed, 1e-3);
+}

@@ -121,8 +121,6 @@ TEST(RigidFriction, BlockSlidesAboveTheFrictionAngleAtTheCoulombAcceleration) {
     const double t = sim.time();
     A.row(row) << 1.0, t, 0.5 * t * t;
     x(row) = validation::set_motion(sim, 0).centre(0);
-    { const auto m = validation::set_motion(sim, 0); const auto& ps = sim.particles(); const int32_t* cc = ps.channel(*ps.find("rigid_contacts")).ints(); int n=0; for (int32_t i=0;i<ps.size();++i) n += cc[i];
-      std::printf("DBG t %.2f x %.5f y %.6f vx %.4f vy %.2e L %.3e contacts %d\n", t, m.centre(0), m.centre(1), m.momentum(0)/m.mass, m.momentum(1)/m.mass, m.angular(2), n); }
   }
   const Eigen::Vector3d fit = A.colPivHouseholderQr().solve(x);
   const double expected = 9.81 * (std::sin(35.0 * M_PI / 180.0) - 0.5 * std::cos(35.0 * M_PI / 180.0));
