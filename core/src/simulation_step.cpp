@@ -482,8 +482,23 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   return false;
 }
 
+void Simulation::release_due_pins() {
+  for (auto it = pin_releases_.begin(); it != pin_releases_.end();) {
+    if (time_ + 1e-12 < it->second) {
+      ++it;
+      continue;
+    }
+    int32_t* pins = store_.pins();
+    const int32_t* set_of = store_.sets();
+    for (int32_t i = 0; i < store_.size(); ++i)
+      if (set_of[i] == it->first) pins[i] = 0;
+    it = pin_releases_.erase(it);
+  }
+}
+
 void Simulation::step(double limit) {
   const auto t0 = clock_type::now();
+  if (!pin_releases_.empty()) release_due_pins();
   if (needs_neighbors_) {
     sort_and_build(false);
     refresh_views();

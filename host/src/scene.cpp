@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "scene_parser.hpp"
+#include "set_overlap.hpp"
 
 namespace fs = std::filesystem;
 
@@ -484,19 +485,26 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   }
   check_particle_budget(scene);
   std::vector<int> set_index(scene.sets.size());
+  OccupiedSpace occupied(scene.spacing);
   for (size_t k = 0; k < scene.sets.size(); ++k) {
     const SetSpec& ss = scene.sets[k];
     set_index[k] = sim->add_set(ss.name, ss.boundary, ss.density);
     for (const auto& u : ss.behaviors)
       for (size_t b = 0; b < scene.behaviors.size(); ++b)
         if (scene.behaviors[b].name == u.name) sim->use(set_index[k], instance_of[b], u.weight, u.track);
-    const auto points = sample_shape(ss.shape, scene.dimensions, scene.spacing);
+    const auto sampled = sample_shape(ss.shape, scene.dimensions, scene.spacing);
+    const std::string at = scene.file.string() + ":" + std::to_string(ss.shape.pos.line) + ":" +
+                           std::to_string(ss.shape.pos.column) + ": error: ";
+    if (sampled.empty())
+      throw SceneError(at + "the shape of set '" + ss.name + "' holds no particle at particle_spacing " +
+                       std::to_string(scene.spacing) + " m");
+    const auto points = occupied.keep_free(sampled);
     if (points.empty())
-      throw SceneError(scene.file.string() + ":" + std::to_string(ss.shape.pos.line) + ":" +
-                       std::to_string(ss.shape.pos.column) + ": error: the shape of set '" + ss.name +
-                       "' holds no particle at particle_spacing " + std::to_string(scene.spacing) + " m");
+      throw SceneError(at + "the shape of set '" + ss.name + "' lies wholly inside earlier sets (a set keeps only the "
+                       "points of its shape that earlier sets do not hold)");
     check_cluster_size(scene, ss, points.size());
     sim->add_particles(set_index[k], points, initial_velocities(scene, ss, points), pin_flags(scene, ss, points));
+    if (ss.pinned && std::isfinite(ss.pinned->until)) sim->release_pins_at(set_index[k], ss.pinned->until);
   }
   for (size_t k = 0; k < scene.sets.size(); ++k) {
     const auto& w = scene.sets[k].interacts_with;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -59,6 +60,7 @@ struct VelocitySpec {
 struct PinSpec {
   bool region = false;
   std::array<double, 3> min{}, max{};
+  double until = std::numeric_limits<double>::infinity();  // s: the pins go free at this time
   SourcePos pos;
 };
 

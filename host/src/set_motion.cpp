@@ -37,11 +37,16 @@ std::vector<Expression> parse_expressions(const Parser& p, const YAML::Node& lis
 
 PinSpec parse_pin_region(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'pinned'");
-  p.check_keys(n, {"box"}, "'pinned'");
-  const YAML::Node b = p.required(n, "box", "'pinned'");
+  p.check_keys(n, {"box", "until"}, "'pinned'");
+  PinSpec pin;
+  if (const YAML::Node u = n["until"]) pin.until = p.number_in(u, "until", 0.0, 1e300, false, "a time in s (>= 0)");
+  const YAML::Node b = n["box"];
+  if (!b) {
+    if (!n["until"]) p.fail(n, "expected 'box' and/or 'until' in 'pinned'");
+    return pin;
+  }
   p.expect_map(b, "'box'");
   p.check_keys(b, {"min", "max"}, "'box' of 'pinned'");
-  PinSpec pin;
   pin.region = true;
   pin.min = p.vec(p.required(b, "min", "'box'"), "min", dims);
   pin.max = p.vec(p.required(b, "max", "'box'"), "max", dims);

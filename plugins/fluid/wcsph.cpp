@@ -167,9 +167,12 @@ template <class G, bool Xsph, uint32_t Type>
     const double w = usph::sdk::weight(c, i);
     if (is_boundary(c, i)) continue;
     const PackedState si = st[i];
-    // A particle without fluid gathers only the reaction of its fluid neighbors' boundary terms.
-    const double rho = w > 0.0 ? c.density[i] : usph::sdk::get(c, rest_density, i);
-    const double rho0 = usph::sdk::get(c, rest_density, i);
+    // A particle without fluid gathers only the reaction of its fluid neighbors' boundary terms: its own terms carry
+    // zero weights, and its fluid properties may be stale or 0 (a set that never carried fluid), so they are made
+    // finite (0 x inf would be NaN).
+    const double rho_prop = usph::sdk::get(c, rest_density, i);
+    const double rho0 = w > 0.0 || rho_prop > 0.0 ? rho_prop : 1.0;
+    const double rho = w > 0.0 ? c.density[i] : rho0;
     const double m = c.mass[i];
     const double pr = in.dfsph ? 0.0 : c.pressure[i];
     // Pressure coefficients: fluid neighbors m_i p_i/rho_i^2 + term_j/m_i; boundary neighbors get the particle's
@@ -178,7 +181,7 @@ template <class G, bool Xsph, uint32_t Type>
     const double inv_m = 1.0 / m;
     const double mirror = rho0 * pr * (1.0 / (rho * rho) + 1.0 / (rho0 * rho0));
     const double nu = si.visc_nu;
-    const double nu_b2 = 2.0 * usph::sdk::get(c, boundary_viscosity, i);
+    const double nu_b2 = w > 0.0 ? 2.0 * usph::sdk::get(c, boundary_viscosity, i) : 0.0;
     const double inv_rho = 1.0 / rho;
     const double av = si.av;
     const double own_volume = si.boundary_volume;

@@ -109,6 +109,8 @@ const std::vector<std::string> error_scenes = {
     "rigid_set_of_one_particle",     // one body per set: a body needs at least 2 particles
     "rigid_rest_density_zero",       // a body needs mass
     "sand_friction_angle_90",        // the friction angle must be below 90 degrees
+    "set_inside_earlier_sets",       // a set whose shape earlier sets hold entirely
+    "pinned_without_box_or_until",   // pinned: {} says neither where nor until when
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

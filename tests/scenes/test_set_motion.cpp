@@ -42,3 +42,53 @@ TEST(SetMotion, ExpressionVelocityAndPinnedRegion) {
   EXPECT_EQ(pinned, 3 * 2);  // x = 0.005, 0.015, 0.025 in two rows
   EXPECT_EQ(moving, 17 * 2);
 }
+
+// Overlapping shapes: a later set keeps only its points at least d from an earlier set's particles. The disc keeps
+// all its points; the bar loses those within d of the disc's; no pair is closer than d (less a hair).
+TEST(SetOverlap, ALaterSetKeepsOnlyThePointsEarlierSetsDoNotHold) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/tests/scenes/overlapping_sets_2d.yaml", 0.01);
+  const auto& sim = *run->sim;
+  const auto& ps = sim.particles();
+  const auto disc = usph::host::sample_shape(run->scene.sets[0].shape, 2, 0.01);
+  const auto bar = usph::host::sample_shape(run->scene.sets[1].shape, 2, 0.01);
+  int disc_n = 0, bar_n = 0;
+  for (int32_t i = 0; i < ps.size(); ++i) (ps.sets()[i] == 0 ? disc_n : bar_n)++;
+  double closest = INFINITY;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    for (int32_t j = i + 1; j < ps.size(); ++j)
+      closest = std::min(closest, std::hypot(ps.x(0)[i] - ps.x(0)[j], ps.x(1)[i] - ps.x(1)[j]));
+  int bar_outside = 0;
+  for (const auto& p : bar) {
+    bool near = false;
+    for (const auto& q : disc) near = near || std::hypot(p[0] - q[0], p[1] - q[1]) < 0.00999;
+    bar_outside += near ? 0 : 1;
+  }
+  std::printf("overlapping sets: disc %d of %zu points, bar %d of %zu (%d at least d from the disc's), closest pair %.4f m\n",
+              disc_n, disc.size(), bar_n, bar.size(), bar_outside, closest);
+  EXPECT_EQ(disc_n, int(disc.size()));
+  EXPECT_EQ(bar_n, bar_outside);
+  EXPECT_LT(bar_n, int(bar.size()));
+  EXPECT_GE(closest, 0.00999);
+}
+
+// pinned: {until: T}: the particles keep their place to T, then fall from rest: at 0.5 s they are
+// g (0.5 - 0.25)^2 / 2 below (within g t dt, twice the symplectic-Euler error g t dt / 2) with speed g (0.5 - 0.25).
+TEST(SetMotion, PinsReleasedAtTheirTimeLetTheBlockFallFromRest) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/tests/scenes/pinned_until_2d.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const auto& ps = sim.particles();
+  std::vector<double> y0(size_t(ps.size()));
+  for (int32_t i = 0; i < ps.size(); ++i) y0[size_t(ps.ids()[i])] = ps.x(1)[i];
+  sim.advance_to(0.25);
+  for (int32_t i = 0; i < ps.size(); ++i) EXPECT_EQ(ps.x(1)[i], y0[size_t(ps.ids()[i])]);
+  const int64_t steps = sim.steps();
+  sim.advance_to(0.5);
+  // Symplectic Euler falls g t dt / 2 further than g t^2 / 2 at a constant dt: bound it with the mean step.
+  const double t = 0.25, drop = 0.5 * 9.81 * t * t, dt = t / double(sim.steps() - steps);
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    EXPECT_EQ(ps.pins()[i], 0);
+    EXPECT_NEAR(ps.v(1)[i], -9.81 * t, 1e-9);
+    EXPECT_NEAR(y0[size_t(ps.ids()[i])] - ps.x(1)[i], drop, 9.81 * t * dt);
+  }
+}

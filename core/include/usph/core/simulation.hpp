@@ -111,6 +111,8 @@ class Simulation {
                      const std::vector<std::array<double, 3>>& velocities, const std::vector<uint8_t>& pinned);
   // Whether set a's particles see set b's as neighbors (default: every pair).
   void set_interaction(int a, int b, bool allow);
+  // The pinned particles of `set` go free at the first step that starts at or after `time` (s).
+  void release_pins_at(int set, double time) { pin_releases_.emplace_back(set, time); }
   // Receives plugin reports and warnings (level = USPH_LOG_*). Called from worker threads, serialised.
   void set_log(std::function<void(int, const std::string&)> log) { log_ = std::move(log); }
   // Called after every accepted step (progress display).
@@ -205,6 +207,8 @@ class Simulation {
   int64_t steps_ = 0;
   int64_t rejected_ = 0;
   double last_dt_ = 0.0;
+  std::vector<std::pair<int, double>> pin_releases_;  // (set, time), released ones removed
+  void release_due_pins();
   DtLimit last_limit_ = DtLimit::scene_max;
   double stepping_seconds_ = 0.0;
   double neighbor_seconds_ = 0.0;
