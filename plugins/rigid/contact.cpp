@@ -3,7 +3,8 @@
 //  - another rigid body's particle j closer than the spacing d (pairwise, along n = x_ij / r, overlap d - r);
 //  - a static boundary, as one smooth wall: normal n = the direction of sum_j W(r_ij) x_ij over the boundary
 //    neighbors within H, distance s = min_j x_ij . n (exact above a flat lattice wall whatever the lateral offset,
-//    where pairwise contacts would make a washboard of its particles), overlap d - s.
+//    where pairwise contacts would make a washboard of its particles), but no less than the nearest boundary
+//    particle's distance less d/8 (in a concave corner), overlap d - s.
 // For an overlap delta and the normal relative speed v_n:
 //   k = m_eff (c / d)^2,  c_n = 2 zeta sqrt(k m_eff),  zeta = -ln e / sqrt(pi^2 + ln^2 e)
 //   f_n = max(0, k delta - c_n v_n),  f_t = -k_t xi - c_t v_t with |f_t| <= mu f_n,  k_t = 2/7 k, c_t = 2/7 c_n
@@ -115,12 +116,18 @@ Wall wall_of(const usph_pass_context& ctx, const usph::kernels::Kernel& kernel, 
   });
   if (!w.near || sum.norm() == 0.0) return Wall{};
   w.normal = sum.normalized();
+  double nearest = INFINITY;
   usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
     if (!is_wall(ctx, j) || r >= ctx.support) return;
     double s = 0.0;
     for (size_t a = 0; a < x.size(); ++a) s += x[a] * w.normal(Eigen::Index(a));
     w.distance = std::min(w.distance, s);
+    nearest = std::min(nearest, r);
   });
+  // In a concave corner the normal is the diagonal and projections of the other wall's particles understate the
+  // distance (a grain there was kicked out at 8 m/s); the nearest wall particle, less d/8, bounds it from below.
+  // Above a flat wall the nearest is at most sqrt(s^2 + d^2/4) <= s + d/8 away (s >= d/2), so the projection stands.
+  w.distance = std::max(w.distance, nearest - 0.125 * ctx.spacing);
   return w;
 }
 
