@@ -1,6 +1,6 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand)
+foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -11,6 +11,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(test_elastic PRIVATE Eigen3::Eigen)
 target_link_libraries(test_candle PRIVATE Eigen3::Eigen)
 target_link_libraries(test_rigid PRIVATE Eigen3::Eigen)
+target_link_libraries(test_ducky PRIVATE Eigen3::Eigen)
 add_test(NAME validation_hydrostatic_coarse COMMAND test_hydrostatic --gtest_filter=Hydrostatic.*)
 add_test(NAME validation_dambreak_coarse COMMAND test_dambreak --gtest_filter=DamBreak.*)
 add_test(NAME validation_timeline_coarse COMMAND test_timeline_scenes --gtest_filter=LayeredFluids.*:WaterToHoney.*)
@@ -32,10 +33,11 @@ add_test(NAME validation_elastic_fine COMMAND test_elastic --gtest_filter=*Fine.
 add_test(NAME validation_candle_fine COMMAND test_candle)
 add_test(NAME validation_rigid_fine COMMAND test_rigid --gtest_filter=*Fine.*)
 add_test(NAME validation_sand_fine COMMAND test_sand --gtest_filter=*Fine.*)
+add_test(NAME validation_ducky_fine COMMAND test_ducky)
 add_test(NAME validation_dambreak_sensitivity COMMAND test_dambreak --gtest_filter=DamBreakFineSensitivity.*)
 set_tests_properties(validation_hydrostatic_fine validation_dambreak_fine validation_timeline_fine
   validation_dambreak_sensitivity validation_elastic_fine validation_candle_fine validation_rigid_fine
-  validation_sand_fine PROPERTIES
+  validation_sand_fine validation_ducky_fine PROPERTIES
   LABELS validation_fine
   ENVIRONMENT USPH_FINE=1 TIMEOUT 3600)
 add_test(NAME validation_dambreak_front_chart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dambreak_front_chart.py)
