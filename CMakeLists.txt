@@ -39,6 +39,23 @@ find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
 
+# Surface meshes need OpenVDB (Debian libopenvdb-dev); without it the build has no `output: {mesh: ...}`.
+find_path(USPH_OPENVDB_INCLUDE openvdb/openvdb.h)
+find_path(USPH_IMATH_INCLUDE ImathConfig.h PATH_SUFFIXES Imath)
+find_library(USPH_OPENVDB_LIBRARY openvdb)
+find_library(USPH_IMATH_LIBRARY NAMES Imath Imath-3_1)
+set(USPH_OPENVDB_FOUND OFF)
+if(USPH_OPENVDB_INCLUDE AND USPH_IMATH_INCLUDE AND USPH_OPENVDB_LIBRARY AND USPH_IMATH_LIBRARY)
+  set(USPH_OPENVDB_FOUND ON)
+endif()
+option(USPH_MESH "Surface mesh output (OpenVDB)" ${USPH_OPENVDB_FOUND})
+if(USPH_MESH AND NOT USPH_OPENVDB_FOUND)
+  message(FATAL_ERROR "USPH_MESH needs OpenVDB: apt-get install libopenvdb-dev (or configure with -DUSPH_MESH=OFF)")
+endif()
+set(USPH_OPENVDB_INCLUDE_DIRS ${USPH_OPENVDB_INCLUDE} ${USPH_IMATH_INCLUDE})
+set(USPH_OPENVDB_LIBRARIES ${USPH_OPENVDB_LIBRARY} ${USPH_IMATH_LIBRARY})
+message(STATUS "usph: surface meshes (OpenVDB): ${USPH_MESH}")
+
 # ---- SDK (header-only interface target; installed for third-party plugin authors) ----
 add_library(usph_sdk INTERFACE)
 add_library(usph::sdk ALIAS usph_sdk)
@@ -54,6 +71,9 @@ set(USPH_ADD_BEHAVIOR_OUTPUT_DIR "${USPH_PLUGIN_OUTPUT_DIR}")
 include(sdk/cmake/usph_add_behavior.cmake)
 
 add_subdirectory(core)
+if(USPH_MESH)
+  add_subdirectory(host/mesh)
+endif()
 add_subdirectory(host)
 add_subdirectory(plugins)
 

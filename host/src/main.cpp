@@ -10,8 +10,10 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include "mesh_output.hpp"
 #include "output.hpp"
 #include "plugin_loader.hpp"
+#include "run_info.hpp"
 #include "scene.hpp"
 #include "study.hpp"
 
@@ -268,7 +270,10 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
   // A shorter rerun into the same folder must not leave the earlier run's later frames beside the new series.
   if (const int removed = writer.remove_earlier_run(); removed > 0 && !quiet)
     std::cout << "usph: removed " << removed << " files of an earlier run from " << writer.dir().string() << "\n";
+  host::write_run_info(host::run_info_of(scene), writer.dir());
+  host::MeshWriter meshes(scene, writer.dir());
   writer.write(*sim, 0);
+  meshes.write(*sim, 0);
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const int64_t frames = std::max<int64_t>(1, int64_t(std::ceil(scene.end * scene.fps - 1e-9)));
   const auto wall0 = std::chrono::steady_clock::now();
@@ -292,6 +297,7 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
       const double t = std::min(scene.end, double(frame) / scene.fps);
       sim->advance_to(t);
       writer.write(*sim, int(frame));
+      meshes.write(*sim, int(frame));
       if (tty)
         progress(true);
       else if (!quiet)
@@ -315,6 +321,9 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
       if (sim->stage_seconds(st) > 0.0) std::printf(", %s %.3f ms", names[st], 1e3 * sim->stage_seconds(st) / n);
     std::printf("; mean neighbors %.1f\n", sim->mean_neighbors());
   }
+  if (meshes.enabled() && meshes.particles_meshed() > 0)
+    std::printf("usph: meshes: %.1f ms per frame, %.1f ms per 100k particles meshed\n",
+                1e3 * meshes.seconds() / double(frames + 1), 1e8 * meshes.seconds() / double(meshes.particles_meshed()));
   const double wall = elapsed();
   const std::string extra_stats = sim->behavior_summaries();
   std::printf("usph: done: %d particles, %lld steps, %.6g s simulated, wall %.3f s, %.4f ms/step (stepping only)%s%s; output %s\n",

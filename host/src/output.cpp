@@ -50,7 +50,8 @@ std::string FrameWriter::stats_header(const core::Simulation& sim) {
 }
 
 int FrameWriter::remove_earlier_run() {
-  static const std::regex own(R"(frame_\d{5}\.vtp|particles\.pvd|stats\.csv|\.(frame_\d{5}\.vtp|particles\.pvd|stats\.csv)\.tmp\d+)");
+  static const std::regex own(R"((frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb)))"
+                              R"(|\.(frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb))\.tmp\d+)");
   int removed = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir_, ec)) {

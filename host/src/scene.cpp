@@ -18,7 +18,7 @@ namespace {
 void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
   p.expect_map(s, "'scene'");
   p.check_keys(s, {"dimensions", "end", "fps", "particle_spacing", "support_factor", "kernel", "max_dt", "min_dt", "cfl",
-                   "max_speed", "max_particles", "periodic", "output", "plugin_paths"},
+                   "max_speed", "max_particles", "periodic", "output", "render", "plugin_paths"},
                "'scene'");
   const YAML::Node dims = p.required(s, "dimensions", "'scene'");
   const double d = p.number(dims, "dimensions");
@@ -76,16 +76,8 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
       scene.period_length[size_t(axis)] = range[1] - range[0];
     }
   }
-  if (const YAML::Node out = s["output"]) {
-    p.expect_map(out, "'output'");
-    p.check_keys(out, {"dir", "format"}, "'output'");
-    if (out["dir"]) scene.output_dir = p.string(out["dir"], "dir");
-    if (out["format"]) {
-      scene.output_format = p.string(out["format"], "format");
-      if (scene.output_format != "vtk" && scene.output_format != "none")
-        p.fail(out["format"], "unknown output format '" + scene.output_format + "' (expected vtk or none)");
-    }
-  }
+  if (const YAML::Node out = s["output"]) parse_output(p, out, scene);
+  if (const YAML::Node r = s["render"]) parse_render(p, r, scene);
   if (const YAML::Node pp = s["plugin_paths"]) {
     if (!pp.IsSequence()) p.fail(pp, "expected a sequence of folders for 'plugin_paths', got " + Parser::describe(pp));
     for (const auto& e : pp) {
@@ -243,6 +235,7 @@ SceneSpec parse_scene(const fs::path& file) {
           throw SceneError(msg);
         }
   }
+  check_mesh_selections(scene);
   return scene;
 }
 

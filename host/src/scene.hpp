@@ -28,6 +28,8 @@ class SceneError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct Parser;
+
 struct SourcePos {
   int line = 0, column = 0;  // 1-based; 0 when unknown
 };
@@ -87,6 +89,30 @@ struct BehaviorSpec {
   std::vector<std::optional<core::Track>> tracks;  // per property: keyframed values
 };
 
+// `output: {mesh: {...}}`: a surface mesh per frame of each selected set or behavior (mesh_output.cpp).
+struct MeshOutputSpec {
+  struct Selection {
+    std::string name;
+    bool behavior = false;  // a plugin behavior id (fluid): particles of its blended weight >= 0.5; else a set
+    SourcePos pos;
+  };
+  bool enabled = false;
+  std::vector<Selection> selections;  // empty: every set that is not a boundary
+  bool obj = true, vdb = false;
+  double radius = 1.0, voxel = 0.5;  // in particle spacings
+  int smoothing = 1;
+  SourcePos pos;
+};
+
+// `render: {camera: {...}}`: the camera `usph render` uses (written to run.yaml beside the frames).
+struct CameraSpec {
+  bool given = false;
+  std::string projection = "perspective";  // or orthographic
+  std::array<double, 3> position{}, target{}, up{0.0, 0.0, 1.0};
+  double fov = 40.0;  // degrees, vertical (perspective); orthographic: the view's height in m is `height`
+  double height = 0.0;
+};
+
 struct SceneSpec {
   std::filesystem::path file;
   int dimensions = 3;
@@ -104,11 +130,19 @@ struct SceneSpec {
   std::array<double, 3> period_min{}, period_length{};
   std::filesystem::path output_dir;
   std::string output_format = "vtk";
+  MeshOutputSpec mesh;
+  CameraSpec camera;
   std::vector<std::filesystem::path> plugin_paths;
   std::vector<BehaviorSpec> behaviors;
   std::vector<SetSpec> sets;
   bool check_passes = false;  // from `usph run --check-passes`, not from the file
 };
+
+// `output` and `render` of the scene settings (output_spec.cpp), and the names `output.mesh` selects, checked once
+// the sets and behaviors are known.
+void parse_output(const Parser& p, const YAML::Node& out, SceneSpec& scene);
+void parse_render(const Parser& p, const YAML::Node& render, SceneSpec& scene);
+void check_mesh_selections(const SceneSpec& scene);
 
 // Reads a YAML file; a missing file or a syntax error is a SceneError naming file:line:column.
 YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& what);

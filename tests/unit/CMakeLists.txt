@@ -21,3 +21,7 @@ foreach(case property_name_not_in_table:no_property_of_this_name_in_the_table
             -I${PROJECT_SOURCE_DIR}/sdk/include -I${Boost_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${file}.cpp)
   set_tests_properties(sdk_handle_compile_error_${file} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${message}")
 endforeach()
+
+if(USPH_MESH)
+  usph_add_gtest(test_particle_surface LABEL mesh SOURCES test_particle_surface.cpp LIBS usph_mesh)
+endif()
