@@ -2,3 +2,7 @@
 usph_add_gtest(test_output LABEL output SOURCES test_output.cpp)
 # The test runs the usph binary on gravity scenes: build both first.
 add_dependencies(test_output usph gravity)
+if(USPH_MESH)
+  usph_add_gtest(test_mesh_output LABEL mesh SOURCES test_mesh_output.cpp)
+  add_dependencies(test_mesh_output usph gravity)
+endif()

@@ -109,6 +109,10 @@ const std::vector<std::string> error_scenes = {
     "rigid_set_of_one_particle",     // one body per set: a body needs at least 2 particles
     "rigid_rest_density_zero",       // a body needs mass
     "sand_friction_angle_90",        // the friction angle must be below 90 degrees
+    "mesh_in_2d",                    // surface meshes are 3D only
+    "mesh_unknown_set",              // a mesh of a set the scene does not define, with a did-you-mean
+    "mesh_voxel_too_coarse",         // OpenVDB skips spheres under 1.5 voxels
+    "camera_at_target",              // a camera must look somewhere
     "set_inside_earlier_sets",       // a set whose shape earlier sets hold entirely
     "pinned_without_box_or_until",   // pinned: {} says neither where nor until when
 };

@@ -1,0 +1,68 @@
+// `output: {mesh: ...}`: a ball of particles run by `usph run` leaves mesh_ball_NNNNN.obj and .vdb per frame; VTK's
+// OBJ reader reads the mesh back closed, with the sphere's volume within 3 % and its area within 5 %.
+#include <stdlib.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../common/command.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path test_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "output";
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string templ = (fs::temp_directory_path() / "usph-mesh-test-XXXXXX").string();
+    if (::mkdtemp(templ.data())) path = templ;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
+
+TEST(MeshOutput, BallMeshReadByVtkIsClosedWithTheSpheresVolumeAndArea) {
+  TempDir out;
+  ASSERT_FALSE(out.path.empty());
+  const auto run = test_support::run_command(std::string(USPH_EXE) + " run '" + (test_dir / "mesh_sphere_3d.yaml").string() +
+                                             "' --quiet --out '" + out.path.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("usph: meshes: "), std::string::npos) << run.output;
+  // Frames 0 and 1 (end 0.001 s at 1000 fps), both formats, and no temporary left beside them.
+  for (const char* name : {"mesh_ball_00000.obj", "mesh_ball_00001.obj", "mesh_ball_00000.vdb", "mesh_ball_00001.vdb"})
+    EXPECT_TRUE(fs::exists(out.path / name)) << name;
+  for (const auto& e : fs::directory_iterator(out.path))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  // OpenVDB files open with the int32 magic 0x56444220.
+  std::ifstream vdb(out.path / "mesh_ball_00001.vdb", std::ios::binary);
+  int32_t magic = 0;
+  vdb.read(reinterpret_cast<char*>(&magic), sizeof magic);
+  EXPECT_EQ(magic, 0x56444220);
+
+  const auto read = test_support::run_command("/usr/bin/python3 '" + (test_dir / "read_obj.py").string() + "' '" +
+                                              (out.path / "mesh_ball_00001.obj").string() + "'");
+  ASSERT_EQ(read.status, 0) << read.output;
+  std::istringstream fields(read.output);
+  long points = 0, triangles = 0, open_edges = -1;
+  double volume = 0.0, area = 0.0;
+  fields >> points >> triangles >> volume >> area >> open_edges;
+  ASSERT_TRUE(fields) << read.output;
+  const double R = 0.2;
+  EXPECT_GT(triangles, 10000);
+  EXPECT_EQ(open_edges, 0);
+  EXPECT_NEAR(volume / (4.0 / 3.0 * std::numbers::pi * R * R * R), 1.0, 0.03);
+  EXPECT_NEAR(area / (4.0 * std::numbers::pi * R * R), 1.0, 0.05);
+}
+
+}  // namespace

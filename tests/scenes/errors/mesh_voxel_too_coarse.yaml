@@ -1,0 +1,10 @@
+# expect: mesh_voxel_too_coarse.yaml:6:49: error: 'voxel' = 0.8 is out of range: expected a voxel edge in (0, radius / 1.5] particle spacings (OpenVDB skips spheres under 1.5 voxels)
+scene:
+  dimensions: 3
+  end: 1
+  particle_spacing: 0.1
+  output: {dir: out/x, mesh: {radius: 1, voxel: 0.8}}
+behaviors:
+  fall: {plugin: gravity}
+sets:
+  water: {shape: {box: {min: [0, 0, 0], max: [1, 1, 1]}}, behaviors: [fall]}
