@@ -10,7 +10,9 @@ if(USPH_MESH)
   target_compile_definitions(usph_host PUBLIC USPH_HAVE_MESH)
 endif()
 
+add_subdirectory(render)
+
 add_executable(usph src/main.cpp)
-target_link_libraries(usph PRIVATE usph_host)
+target_link_libraries(usph PRIVATE usph_host usph_render)
 install(TARGETS usph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/study_charts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usph/tools COMPONENT runtime)

@@ -13,6 +13,7 @@
 #include "mesh_output.hpp"
 #include "output.hpp"
 #include "plugin_loader.hpp"
+#include "render_command.hpp"
 #include "run_info.hpp"
 #include "scene.hpp"
 #include "study.hpp"
@@ -364,6 +365,20 @@ int main(int argc, char** argv) {
   study->add_option("--out", study_out, "output folder (default: the study's output, else out/study_<name>)");
   study->add_option("--max-runs", max_runs, "stop after this many new runs (resume later)");
   study->add_flag("--no-charts", no_charts, "write results.csv only");
+  render::RenderOptions ro;
+  std::string size = "960x540", range;
+  CLI::App* rend = app.add_subcommand("render", "draw a run's frames to PNG (headless), optionally an mp4 movie");
+  rend->add_option("run_dir", ro.run_dir, "output folder of `usph run` (holds run.yaml and particles.pvd)")->required();
+  rend->add_option("--out", ro.out_dir, "folder for render_NNNNN.png (default RUN_DIR/render)");
+  rend->add_option("--color", ro.colour, "velocity, density, temperature or weight:BEHAVIOR (default velocity)");
+  rend->add_option("--size", size, "image size WxH in pixels (default 960x540)");
+  rend->add_option("--frame", ro.frame, "draw only this frame index");
+  rend->add_option("--boundary", ro.boundary, "show, hide or auto (2D: every wall; 3D: the walls seen from inside, a cutaway)")
+      ->check(CLI::IsMember({"show", "hide", "auto"}));
+  rend->add_option("--radius", ro.radius, "particle radius in spacings (default 0.75, which covers a lattice seen face-on)")->check(CLI::Range(0.1, 4.0));
+  rend->add_option("--range", range, "colour range LO:HI (default: the frames' own range; weights 0:1)");
+  rend->add_flag("--movie", ro.movie, "join the frames into movie.mp4 with ffmpeg");
+  rend->add_flag("--quiet", ro.quiet, "print nothing on success");
   CLI::App* plugins = app.add_subcommand("plugins", "list discovered plugins with their properties");
   plugins->add_flag("--json", json, "machine-readable output");
   CLI11_PARSE(app, argc, argv);
@@ -372,6 +387,21 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(scene, out, threads, end, quiet, check_passes, plugin_dirs);
     if (*check) return cmd_check(scene, plugin_dirs);
     if (*plugins) return cmd_plugins(json, plugin_dirs);
+    if (*rend) {
+      if (std::sscanf(size.c_str(), "%dx%d", &ro.width, &ro.height) != 2) {
+        std::cerr << "usph: error: --size '" << size << "' is not WxH (for example 960x540)\n";
+        return 1;
+      }
+      if (!range.empty()) {
+        double lo = 0, hi = 0;
+        if (std::sscanf(range.c_str(), "%lf:%lf", &lo, &hi) != 2 || !(hi > lo)) {
+          std::cerr << "usph: error: --range '" << range << "' is not LO:HI with HI > LO (for example 0:2.5)\n";
+          return 1;
+        }
+        ro.range = std::make_pair(lo, hi);
+      }
+      return render::run_render(ro, std::cout, std::cerr);
+    }
     if (*study) {
       host::StudyOptions opt;
       opt.out = study_out;

@@ -1,5 +1,6 @@
 #include "run_info.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -19,6 +20,16 @@ RunInfo run_info_of(const SceneSpec& scene) {
   r.fps = scene.fps;
   for (const auto& s : scene.sets) r.sets.push_back({s.name, s.boundary});
   r.camera = scene.camera;
+  for (const auto& b : scene.behaviors) {
+    if (!b.loaded || b.plugin != "gravity") continue;
+    for (uint32_t k = 0; k < b.loaded->desc.property_count && k < b.values.size(); ++k)
+      if (std::string(b.loaded->desc.properties[k].name) == "g") {
+        const auto& g = b.values[k];
+        const double n = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (n > 0) r.up = {-g[0] / n, -g[1] / n, -g[2] / n};
+      }
+    break;
+  }
   return r;
 }
 
@@ -31,6 +42,7 @@ void write_run_info(const RunInfo& info, const fs::path& dir) {
   y << YAML::Key << "particle_spacing" << YAML::Value << YAML::Precision(12) << info.spacing;
   y << YAML::Key << "end" << YAML::Value << info.end;
   y << YAML::Key << "fps" << YAML::Value << info.fps;
+  y << YAML::Key << "up" << YAML::Value << YAML::Flow << std::vector<double>(info.up.begin(), info.up.end());
   y << YAML::Key << "sets" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : info.sets)
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name << YAML::Key << "boundary"
@@ -68,6 +80,8 @@ RunInfo read_run_info(const fs::path& dir) {
     r.fps = y["fps"].as<double>();
     if (r.dimensions != 2 && r.dimensions != 3) throw std::runtime_error("dimensions must be 2 or 3");
     if (!(r.spacing > 0.0)) throw std::runtime_error("particle_spacing must be positive");
+    if (const YAML::Node up = y["up"])
+      for (int a = 0; a < 3; ++a) r.up[size_t(a)] = up[a].as<double>();
     for (const auto& s : y["sets"]) r.sets.push_back({s["name"].as<std::string>(), s["boundary"].as<bool>()});
     if (const YAML::Node c = y["camera"]) {
       CameraSpec& cam = r.camera;

@@ -19,6 +19,7 @@ struct RunInfo {
   int dimensions = 3;
   double spacing = 0.0, end = 0.0, fps = 30.0;
   std::vector<Set> sets;  // in set_index order
+  std::array<double, 3> up{0.0, 1.0, 0.0};  // against the first gravity behavior's g; +y without one
   CameraSpec camera;
 };
 

@@ -1,0 +1,128 @@
+// `usph render`: PNGs of the requested size whose fluid-coloured pixels cover the fluid's projected area within
+// 10 % (a 2D column seen by the fitted camera, a 3D ball through the scene's orthographic camera), and clear
+// errors for a folder that is not a run, a quantity the frames lack, and --movie without ffmpeg.
+#include <stdlib.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../common/command.hpp"
+#include "frame_reader.hpp"
+#include "image.hpp"
+#include "splat_renderer.hpp"
+
+namespace fs = std::filesystem;
+using namespace usph::render;
+
+namespace {
+
+const fs::path test_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "output";
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string templ = (fs::temp_directory_path() / "usph-render-test-XXXXXX").string();
+    if (::mkdtemp(templ.data())) path = templ;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
+
+test_support::CommandResult usph(const std::string& args) { return test_support::run_command(std::string(USPH_EXE) + " " + args); }
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Pixels of exactly colour c left of the colour bar.
+long count_colour(const Image& img, Rgb c) {
+  long n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < plot_width(img.width); ++x) n += img.at(x, y) == c;
+  return n;
+}
+
+TEST(Render, ColumnPictureHasTheRequestedSizeAndCoversTheColumnsArea) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = usph("render " + q(run.path) + " --frame 0 --size 800x500 --color weight:fluid");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Image img = read_png(run.path / "render" / "render_00000.png");
+  EXPECT_EQ(img.width, 800);
+  EXPECT_EQ(img.height, 500);
+  // The command fits its camera to frame 0's particles; the same fit here gives the pixels per metre.
+  const Frame f = read_frame(run.path / "frame_00000.vtp");
+  Bounds b;
+  for (int64_t i = 0; i < f.count; ++i)
+    for (int a = 0; a < 3; ++a) {
+      b.lo[size_t(a)] = std::min(b.lo[size_t(a)], f.position[size_t(i) * 3 + size_t(a)]);
+      b.hi[size_t(a)] = std::max(b.hi[size_t(a)], f.position[size_t(i) * 3 + size_t(a)]);
+    }
+  const Camera cam = fit_camera(2, b, plot_width(800), 500, {0, 1, 0});
+  const double expected = 1.0 * 0.5 * cam.scale * cam.scale;
+  const long fluid = count_colour(img, colormap(1.0));  // weight 1 is the top of the map
+  EXPECT_NEAR(double(fluid) / expected, 1.0, 0.10) << fluid << " pixels, expected " << expected;
+  std::printf("column: %ld fluid pixels for %.0f expected (%+.1f %%)\n", fluid, expected, 100.0 * (fluid / expected - 1.0));
+}
+
+TEST(Render, BallThroughTheScenesOrthographicCameraIsADiscOfItsRadius) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = usph("render " + q(run.path) + " --frame 1 --size 640x480 --out " + q(run.path / "pictures"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Image img = read_png(run.path / "pictures" / "render_00001.png");
+  ASSERT_EQ(img.width, 640);
+  ASSERT_EQ(img.height, 480);
+  // Shaded spheres: every pixel below the text lines that is neither background nor text is the ball.
+  long ball = 0;
+  for (int y = 60; y < img.height; ++y)
+    for (int x = 0; x < plot_width(img.width); ++x) ball += img.at(x, y) != background && img.at(x, y) != text_colour;
+  const double pixels_per_metre = 480 / 1.0, R = 0.2;
+  const double expected = std::numbers::pi * R * R * pixels_per_metre * pixels_per_metre;
+  EXPECT_NEAR(double(ball) / expected, 1.0, 0.10) << ball << " pixels, expected " << expected;
+  std::printf("ball: %ld pixels for %.0f expected (%+.1f %%)\n", ball, expected, 100.0 * (ball / expected - 1.0));
+}
+
+TEST(Render, FolderWithoutARunSaysWhatItLacks) {
+  TempDir empty;
+  const auto r = usph("render " + q(empty.path));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("usph: error: " + (empty.path / "run.yaml").string() + " not found: is " + empty.path.string() +
+                          " the output folder of `usph run` (it holds run.yaml, particles.pvd and the frames)?"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Render, QuantityTheFramesLackListsTheOnesTheyHave) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = usph("render " + q(run.path) + " --color temperature");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("usph: error: frame frame_00000.vtp has no 'temperature' to colour by (it has velocity, "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("density"), std::string::npos) << r.output;
+}
+
+TEST(Render, MovieWithoutFfmpegNamesTheDebianPackageAndKeepsThePictures) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = test_support::run_command("env PATH=/nonexistent " + std::string(USPH_EXE) + " render " + q(run.path) + " --movie");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("usph: error: --movie needs ffmpeg, which is not on PATH: install the Debian package "
+                          "(apt-get install ffmpeg) and run again; the PNG frames are in " +
+                          (run.path / "render").string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
+}
+
+}  // namespace
