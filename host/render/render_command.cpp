@@ -59,8 +59,12 @@ std::string shell_quote(const std::string& s) {
 int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   const host::RunInfo info = host::read_run_info(o.run_dir);
   const auto series = read_series(o.run_dir);
-  if (o.frame && (*o.frame < 0 || size_t(*o.frame) >= series.size())) {
-    err << "usph: error: --frame " << *o.frame << " is not in the run: it has frames 0 to " << series.size() - 1 << "\n";
+  // A negative frame counts from the end (-1: the last).
+  std::optional<int> frame = o.frame;
+  if (frame && *frame < 0) frame = int(series.size()) + *frame;
+  if (frame && (*frame < 0 || size_t(*frame) >= series.size())) {
+    err << "usph: error: --frame " << *o.frame << " is not in the run: it has frames 0 to " << series.size() - 1
+        << " (or -1 to -" << series.size() << " from the end)\n";
     return 1;
   }
   if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192) {
@@ -71,7 +75,7 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   fs::create_directories(out_dir);
   std::vector<size_t> todo;
   for (size_t k = 0; k < series.size(); ++k)
-    if (!o.frame || size_t(*o.frame) == k) todo.push_back(k);
+    if (!frame || size_t(*frame) == k) todo.push_back(k);
 
   std::vector<uint8_t> is_boundary;
   for (const auto& s : info.sets) is_boundary.push_back(s.boundary ? 1 : 0);

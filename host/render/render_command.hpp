@@ -13,7 +13,7 @@ struct RenderOptions {
   std::filesystem::path out_dir;  // empty: RUN_DIR/render
   std::string colour = "velocity";  // velocity | density | temperature | weight:BEHAVIOR
   int width = 960, height = 540;
-  std::optional<int> frame;          // one frame by index; all when empty
+  std::optional<int> frame;          // one frame by index (negative: from the end, -1 the last); all when empty
   std::string boundary = "auto";     // show | hide | auto (2D: shown; 3D: the walls seen from inside)
   double radius = 0.75;              // particle radius in spacings (0.75 covers a lattice seen face-on)
   std::optional<std::pair<double, double>> range;  // colour range; default: over the frames drawn

@@ -372,7 +372,7 @@ int main(int argc, char** argv) {
   rend->add_option("--out", ro.out_dir, "folder for render_NNNNN.png (default RUN_DIR/render)");
   rend->add_option("--color", ro.colour, "velocity, density, temperature or weight:BEHAVIOR (default velocity)");
   rend->add_option("--size", size, "image size WxH in pixels (default 960x540)");
-  rend->add_option("--frame", ro.frame, "draw only this frame index");
+  rend->add_option("--frame", ro.frame, "draw only this frame index (negative counts from the end: -1 is the last)");
   rend->add_option("--boundary", ro.boundary, "show, hide or auto (2D: every wall; 3D: the walls seen from inside, a cutaway)")
       ->check(CLI::IsMember({"show", "hide", "auto"}));
   rend->add_option("--radius", ro.radius, "particle radius in spacings (default 0.75, which covers a lattice seen face-on)")->check(CLI::Range(0.1, 4.0));

@@ -8,3 +8,13 @@ add_test(NAME bench_dambreak3d_smoke COMMAND bench_dambreak3d --sizes 8000 --ste
 set_tests_properties(bench_dambreak3d_smoke PROPERTIES LABELS bench TIMEOUT 300)
 add_test(NAME bench_dambreak3d_full COMMAND bench_dambreak3d)
 set_tests_properties(bench_dambreak3d_full PROPERTIES LABELS bench_full TIMEOUT 3600)
+
+# Meshing cost per frame against the simulation of that frame (prints figures; asserts nothing about time).
+if(USPH_MESH)
+  add_executable(bench_mesh bench_mesh.cpp)
+  target_link_libraries(bench_mesh PRIVATE usph_host)
+  target_compile_definitions(bench_mesh PRIVATE USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}" USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_mesh fluid gravity)
+  add_test(NAME bench_mesh_smoke COMMAND bench_mesh --repeat 1)
+  set_tests_properties(bench_mesh_smoke PROPERTIES LABELS bench TIMEOUT 600)
+endif()

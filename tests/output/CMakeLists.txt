@@ -8,3 +8,7 @@ if(USPH_MESH)
 endif()
 usph_add_gtest(test_render LABEL output SOURCES test_render.cpp LIBS usph_render)
 add_dependencies(test_render usph gravity fluid)
+# The ParaView script, headless through pvpython (skipped when ParaView is not installed).
+add_test(NAME ParaviewOpenRun.HidesTheBoundaryAndSavesAScreenshot
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_open_run.sh $<TARGET_FILE:usph>)
+set_tests_properties(ParaviewOpenRun.HidesTheBoundaryAndSavesAScreenshot PROPERTIES LABELS output SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -121,7 +121,7 @@ TEST_P(RunOutput, CheckReportsTheSceneParticleCount) {
 
 TEST_P(RunOutput, FolderHoldsOnlyFramesSeriesAndStats) {
   const FreeFall& s = GetParam();
-  std::set<std::string> expected = {"particles.pvd", "stats.csv"};
+  std::set<std::string> expected = {"particles.pvd", "stats.csv", "run.yaml"};
   for (int k = 0; k < s.frames; ++k) expected.insert(frame_name(k));
   std::set<std::string> found;
   for (const auto& e : fs::directory_iterator(out_)) found.insert(e.path().filename().string());
@@ -131,8 +131,8 @@ TEST_P(RunOutput, FolderHoldsOnlyFramesSeriesAndStats) {
   EXPECT_EQ(top, std::set<std::string>{"out"}) << "usph wrote outside --out";
 }
 
-// A shorter rerun into the same folder leaves only its own frames: the earlier run's later frames go, files that
-// are not the run's own names stay.
+// A shorter rerun into the same folder leaves only its own frames: the earlier run's later frames (and its series,
+// stats and run.yaml, rewritten) go, files that are not the run's own names stay.
 TEST_P(RunOutput, ShorterRerunRemovesTheEarlierRunsLaterFramesOnly) {
   const FreeFall& s = GetParam();
   std::ofstream(out_ / "notes.txt") << "mine\n";
@@ -140,11 +140,11 @@ TEST_P(RunOutput, ShorterRerunRemovesTheEarlierRunsLaterFramesOnly) {
   const CommandResult r = run("cd " + quoted(tmp_.path()) + " && env -u USPH_PLUGIN_PATH '" USPH_EXE "' run " +
                               quoted(test_dir / s.scene) + " --out " + quoted(out_) + " --threads 1 --end 0.1");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("usph: removed " + std::to_string(s.frames + 2) + " files of an earlier run from " +
+  EXPECT_NE(r.output.find("usph: removed " + std::to_string(s.frames + 3) + " files of an earlier run from " +
                           out_.string() + "\n"),
             std::string::npos)
       << r.output;
-  std::set<std::string> expected = {"particles.pvd", "stats.csv", "notes.txt", "frame_1.vtp"};
+  std::set<std::string> expected = {"particles.pvd", "stats.csv", "run.yaml", "notes.txt", "frame_1.vtp"};
   for (int k = 0; k <= 2; ++k) expected.insert(frame_name(k));  // 0.1 s at 20 frames/s
   std::set<std::string> found;
   for (const auto& e : fs::directory_iterator(out_)) found.insert(e.path().filename().string());
