@@ -46,8 +46,8 @@ void convert(const char* bytes, size_t count, std::vector<double>& out) {
 
 }  // namespace
 
-Frame read_frame(const fs::path& file) {
-  const std::string text = slurp(file);
+// The frame in `text` (the bytes of `file`, named in errors).
+static Frame parse_frame(const fs::path& file, const std::string& text) {
   auto fail = [&](const std::string& why) -> void { throw std::runtime_error(file.string() + ": " + why); };
   const std::string marker = "<AppendedData encoding=\"raw\">\n_";
   const size_t data_at = text.find(marker);
@@ -60,6 +60,8 @@ Frame read_frame(const fs::path& file) {
     std::smatch m;
     if (!std::regex_search(header, m, points)) fail("no NumberOfPoints");
     f.count = std::stoll(m[1]);
+    // Each particle takes at least 8 bytes of positions: a larger count is a corrupt header.
+    if (uint64_t(f.count) > text.size() / 8) fail("NumberOfPoints " + m[1].str() + " is more than the file holds");
   }
   const size_t points_at = header.find("<Points>");
   size_t pos = 0;
@@ -99,6 +101,14 @@ Frame read_frame(const fs::path& file) {
   }
   if (f.position.size() != size_t(f.count) * 3) fail("no point positions");
   return f;
+}
+
+Frame read_frame(const fs::path& file) {
+  try {
+    return parse_frame(file, slurp(file));
+  } catch (const std::logic_error& e) {  // a number that does not parse (std::stoll and friends)
+    throw std::runtime_error(file.string() + ": malformed frame header (" + e.what() + ")");
+  }
 }
 
 std::vector<SeriesEntry> read_series(const fs::path& dir) {

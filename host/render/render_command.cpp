@@ -163,7 +163,8 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   std::snprintf(fps, sizeof fps, "%.6g", info.fps);
   const std::string cmd = shell_quote(ffmpeg.string()) + " -y -loglevel error -framerate " + fps + " -start_number " +
                           std::to_string(todo.front()) + " -i " + shell_quote((out_dir / "render_%05d.png").string()) +
-                          " -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p " + shell_quote(tmp.string());
+                          " -frames:v " + std::to_string(todo.size()) +
+                          " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p " + shell_quote(tmp.string());
   const int st = std::system(cmd.c_str());
   if (st != 0) {
     std::error_code ec;

@@ -158,6 +158,8 @@ Image splat(const Frame& f, const std::vector<double>& values, const Camera& cam
     const V3 q = cam.project(p);
     if (!cam.orthographic && q[2] <= 0) continue;
     const double rp = radius * cam.pixels_per_metre(q[2]);
+    // A particle off at infinity (or NaN, after a blow-up) is not drawn rather than overflowing the pixel loop.
+    if (!(std::abs(q[0]) < 1e7 && std::abs(q[1]) < 1e7 && rp > 0.0 && rp < 1e4)) continue;
     // 2D: boundaries lie under everything else; 3D: true depth.
     const double z0 = o.dimensions == 2 ? (is_boundary ? 1.0 : 0.0) : q[2];
     const Rgb base = is_boundary ? boundary_grey : colormap((values[size_t(i)] - o.lo) / (o.hi > o.lo ? o.hi - o.lo : 1.0));

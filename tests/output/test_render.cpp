@@ -13,6 +13,7 @@
 #include "../common/command.hpp"
 #include "frame_reader.hpp"
 #include "image.hpp"
+#include "render_command.hpp"
 #include "splat_renderer.hpp"
 
 namespace fs = std::filesystem;
@@ -89,6 +90,25 @@ TEST(Render, BallThroughTheScenesOrthographicCameraIsADiscOfItsRadius) {
   std::printf("ball: %ld pixels for %.0f expected (%+.1f %%)\n", ball, expected, 100.0 * (ball / expected - 1.0));
 }
 
+TEST(Render, TruncatedFrameIsRefusedWithItsFileName) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path frame = run.path / "frame_00001.vtp";
+  fs::resize_file(frame, fs::file_size(frame) / 2);
+  try {
+    read_frame(frame);
+    FAIL() << "a truncated frame was read";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(frame.string() + ": DataArray '", 0), 0u) << what;
+    EXPECT_NE(what.find("(truncated?)"), std::string::npos) << what;
+  }
+  r = usph("render " + q(run.path) + " --frame 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("usph: error: " + frame.string() + ": DataArray '"), std::string::npos) << r.output;
+}
+
 TEST(Render, FolderWithoutARunSaysWhatItLacks) {
   TempDir empty;
   const auto r = usph("render " + q(empty.path));
@@ -123,6 +143,21 @@ TEST(Render, MovieWithoutFfmpegNamesTheDebianPackageAndKeepsThePictures) {
             std::string::npos)
       << r.output;
   EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
+}
+
+TEST(Render, MovieWithFfmpegHasEveryFrameAtTheRunsFrameRate) {
+  if (find_on_path("ffmpeg").empty() || find_on_path("ffprobe").empty())
+    GTEST_SKIP() << "ffmpeg is not installed (Debian package ffmpeg)";
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --end 0.005 --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = usph("render " + q(run.path) + " --movie --size 320x201 --quiet");  // an odd height is padded to even
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = test_support::run_command("ffprobe -v error -show_entries stream=width,height,nb_frames,r_frame_rate -of csv " +
+                                q(run.path / "render" / "movie.mp4"));
+  EXPECT_EQ(r.output, "stream,320,202,1000/1,6\n");  // frames 0 to 5 at the scene's 1000 fps
+  for (const auto& e : fs::directory_iterator(run.path / "render"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 }  // namespace
