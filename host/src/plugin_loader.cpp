@@ -1,5 +1,6 @@
 #include "plugin_loader.hpp"
 
+#include "elf_check.hpp"
 #include "usph/core/particle_store.hpp"
 
 // Boost 1.74's library_info.hpp uses std::vector and std::string without including them.
@@ -195,6 +196,9 @@ LoadResult PluginLoader::screen(const fs::path& file, Candidate& out) {
   out.file = file;
   out.advertised_ids.clear();
   std::vector<std::string> symbols;
+  // boost::dll trusts the section table; a damaged one is refused here first.
+  if (const std::string problem = elf_problem(file); !problem.empty())
+    return {LoadStatus::not_a_plugin, file.string() + ": not a shared library (" + problem + ")"};
   try {
     boost::dll::library_info info(file, false);
     symbols = info.symbols(USPH_PLUGIN_SECTION_NAME);

@@ -1,6 +1,7 @@
 // PluginLoader against one fixture per failure mode: exact status and exact message (path substituted), so a
 // changed message fails here and is changed on purpose.
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -52,6 +53,29 @@ TEST(PluginLoaderRefuses, EmptyFileAsNotASharedLibrary) {
   const LoadResult r = loader.load(f);
   EXPECT_EQ(r.status, LoadStatus::not_a_plugin);
   EXPECT_EQ(r.message, f + ": not a shared library (not ELF, empty or truncated)");
+}
+
+// Found by tests/fuzz/fuzz_plugin_screen: a header whose section table lies past the end of the file made
+// boost::dll read through a null pointer; the structural check refuses it first.
+TEST(PluginLoaderRefuses, ElfWithItsSectionTablePastTheEndAsDamaged) {
+  const std::string f = std::string(USPH_SOURCE_DIR) + "/tests/fuzz/regressions/plugin_boost_section_table_past_end.so";
+  Candidate c;
+  const LoadResult r = PluginLoader::screen(f, c);
+  EXPECT_EQ(r.status, LoadStatus::not_a_plugin);
+  EXPECT_EQ(r.message, f + ": not a shared library (an ELF file for another kind of machine (not 64-bit little-endian))");
+}
+
+TEST(PluginLoaderRefuses, TruncatedPluginAsDamaged) {
+  // The first half of a real plugin: its section table (at the end of the file) is cut off.
+  const fs::path whole = fs::path(USPH_PLUGIN_DIR) / "gravity.so";
+  const fs::path half = fs::temp_directory_path() / ("usph-truncated-" + std::to_string(::getpid()) + ".so");
+  fs::copy_file(whole, half, fs::copy_options::overwrite_existing);
+  fs::resize_file(half, fs::file_size(whole) / 2);
+  Candidate c;
+  const LoadResult r = PluginLoader::screen(half, c);
+  fs::remove(half);
+  EXPECT_EQ(r.status, LoadStatus::not_a_plugin);
+  EXPECT_EQ(r.message, half.string() + ": not a shared library (a damaged ELF file (its section table lies outside the file))");
 }
 
 TEST(PluginLoaderRefuses, SectionWithoutEntryAsMissingEntry) {

@@ -121,6 +121,10 @@ class MalformedScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MalformedScene, CheckPrintsExactErrorLineAndExits2) {
   const std::string name = GetParam() + ".yaml";
+#ifndef USPH_HAVE_MESH
+  // A build without OpenVDB refuses every mesh key with its own message (that build's concern, not these scenes').
+  if (name.rfind("mesh_", 0) == 0) GTEST_SKIP() << "built without surface meshes (USPH_MESH=OFF)";
+#endif
   const fs::path dir = scenes_dir / "errors";
   ASSERT_TRUE(fs::exists(dir / name)) << dir / name;
   const CommandResult r = run_usph(dir, "check " + name);

@@ -59,8 +59,10 @@ constexpr bool same_name(const char* a, const char* b) {
   return *a == *b;
 }
 
+// The lookups are constexpr, not consteval: clang 14 refuses a consteval call on a consteval function's own
+// parameters. The public *_handle functions stay consteval, so every lookup still happens at compile time.
 template <size_t N>
-consteval uint32_t property_index(const usph_property_desc (&table)[N], const char* name) {
+constexpr uint32_t property_index(const usph_property_desc (&table)[N], const char* name) {
   for (size_t k = 0; k < N; ++k)
     if (same_name(table[k].name, name)) return uint32_t(k);
   no_property_of_this_name_in_the_table();
@@ -68,7 +70,7 @@ consteval uint32_t property_index(const usph_property_desc (&table)[N], const ch
 }
 
 template <class T>
-consteval bool element_type_matches(uint32_t type) {
+constexpr bool element_type_matches(uint32_t type) {
   if constexpr (std::is_floating_point_v<T>)
     return type == USPH_CHANNEL_REAL;
   else
@@ -76,7 +78,7 @@ consteval bool element_type_matches(uint32_t type) {
 }
 
 template <class T, size_t N>
-consteval uint32_t channel_index(const usph_channel_desc (&table)[N], const char* name, bool ragged) {
+constexpr uint32_t channel_index(const usph_channel_desc (&table)[N], const char* name, bool ragged) {
   static_assert(std::is_same_v<T, usph_real> || std::is_same_v<T, int32_t>, "channel elements are usph_real or int32_t");
   for (size_t k = 0; k < N; ++k) {
     if (!same_name(table[k].name, name)) continue;
