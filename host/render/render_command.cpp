@@ -127,6 +127,7 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
       for (int64_t i = 0; i < f.count; ++i)
         if (drawn(f, i) && std::isfinite((*v)[size_t(i)])) lo = std::min(lo, (*v)[size_t(i)]), hi = std::max(hi, (*v)[size_t(i)]);
     }
+    if (lo > hi) lo = 0.0, hi = 1.0;  // nothing drawn but walls
     if (!(hi > lo)) hi = lo + 1.0;
   }
 

@@ -265,7 +265,8 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
       shown.push_back(b.plugin);
       std::cout << "\n  " << b.loaded->desc.id << " " << b.loaded->desc.version << " (" << b.loaded->file.string() << ")";
     }
-  std::cout << "\n" << sim->describe_plan() << std::flush;
+  // --quiet keeps what was loaded and the summary; the plan (passes per stage, channels) is for a normal run.
+  std::cout << "\n" << (quiet ? std::string() : sim->describe_plan()) << std::flush;
 
   host::FrameWriter writer(scene.output_dir, scene.output_format == "vtk");
   // A shorter rerun into the same folder must not leave the earlier run's later frames beside the new series.
