@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -63,6 +64,28 @@ TEST(MeshOutput, BallMeshReadByVtkIsClosedWithTheSpheresVolumeAndArea) {
   EXPECT_EQ(open_edges, 0);
   EXPECT_NEAR(volume / (4.0 / 3.0 * std::numbers::pi * R * R * R), 1.0, 0.03);
   EXPECT_NEAR(area / (4.0 * std::numbers::pi * R * R), 1.0, 0.05);
+}
+
+// `behaviors: [gravity]` selects the particles whose blended gravity weight is at least 0.5: the whole ball here,
+// so its mesh is the set's mesh, vertex for vertex.
+TEST(MeshOutput, BehaviorSelectionMeshesTheParticlesCarryingIt) {
+  TempDir out;
+  ASSERT_FALSE(out.path.empty());
+  std::ifstream in(test_dir / "mesh_sphere_3d.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "mesh: {sets: [ball], format: [obj, vdb]}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "mesh: {sets: [ball], behaviors: [gravity], format: obj}");
+  std::ofstream(out.path / "scene.yaml") << text;
+  const auto run = test_support::run_command(std::string(USPH_EXE) + " run '" + (out.path / "scene.yaml").string() +
+                                             "' --quiet --out '" + (out.path / "run").string() + "'");
+  ASSERT_EQ(run.status, 0) << run.output;
+  std::ifstream a(out.path / "run" / "mesh_ball_00000.obj"), b(out.path / "run" / "mesh_gravity_00000.obj");
+  std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  ASSERT_FALSE(sa.empty());
+  // Everything after the first (comment) line is the same mesh.
+  EXPECT_EQ(sa.substr(sa.find('\n')), sb.substr(sb.find('\n')));
+  EXPECT_FALSE(fs::exists(out.path / "run" / "mesh_ball_00000.vdb"));
 }
 
 }  // namespace
