@@ -7,7 +7,7 @@
 // inward by e (a morphological closing: gaps up to about 2r between particles fill) and meshed at its zero
 // crossing (openvdb::tools::volumeToMesh, quads split into triangles). The offset e is the one that gives a
 // lattice cube of 12^3 particles its particles' own volume (12 d)^3 (found once per option set by secant steps;
-// about 0.35 d for the defaults): the surface then encloses the volume the particles stand for.
+// about 0.58 d for the defaults, smoothing having widened the surface): it then encloses the particles' volume.
 // A ball of 20 spacings' radius comes back with its volume and area within a few per cent
 // (tests/unit/test_particle_surface.cpp).
 //

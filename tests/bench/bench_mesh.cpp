@@ -51,7 +51,10 @@ int main(int argc, char** argv) {
   usph::mesh::SurfaceOptions o;
   o.spacing = scene.spacing;
   o.radius = scene.mesh.radius, o.voxel = scene.mesh.voxel, o.smoothing = scene.mesh.smoothing;
-  usph::mesh::closing_offset_in_spacings(o);  // the once-per-options calibration is not a per-frame cost
+  // The once-per-options calibration is not a per-frame cost.
+  const auto c0 = std::chrono::steady_clock::now();
+  const double offset = usph::mesh::closing_offset_in_spacings(o);
+  const double calibration_s = seconds_since(c0);
   double best = 1e300;
   size_t triangles = 0;
   for (int r = 0; r < repeat; ++r) {
@@ -65,5 +68,7 @@ int main(int argc, char** argv) {
   std::printf("simulate one frame: %.1f ms; mesh it (best of %d): %.1f ms, %zu triangles, %.1f ms per 100k particles; "
               "mesh / frame = %.3f\n",
               1e3 * frame_s, repeat, 1e3 * best, triangles, 1e8 * best / double(centres.size()), best / frame_s);
+  std::printf("closing offset %.3f d (radius %g d, voxel %g d, smoothing %d), calibrated once in %.1f ms\n", offset,
+              o.radius, o.voxel, o.smoothing, 1e3 * calibration_s);
   return 0;
 }
