@@ -12,7 +12,11 @@ import os
 import re
 import sys
 
-from paraview import simple as pv
+try:
+    from paraview import simple as pv
+except ImportError:
+    sys.exit("open_run.py needs ParaView's Python: run it with pvpython or paraview --script (Debian packages "
+             "paraview and python3-paraview; scripts/install-deps --viewers installs them)")
 
 
 def read_run(run_dir):
