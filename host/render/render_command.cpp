@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -73,6 +74,13 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   }
   const fs::path out_dir = o.out_dir.empty() ? o.run_dir / "render" : o.out_dir;
   fs::create_directories(out_dir);
+  // Drawing every frame replaces an earlier rendering: its pictures past this run's last frame must not linger.
+  if (!frame) {
+    const std::regex own(R"(render_\d{5}\.png|movie\.mp4)");
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out_dir, ec))
+      if (e.is_regular_file() && std::regex_match(e.path().filename().string(), own)) fs::remove(e.path(), ec);
+  }
   std::vector<size_t> todo;
   for (size_t k = 0; k < series.size(); ++k)
     if (!frame || size_t(*frame) == k) todo.push_back(k);

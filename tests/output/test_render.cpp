@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -142,6 +143,21 @@ TEST(Render, MovieWithoutFfmpegNamesTheDebianPackageAndKeepsThePictures) {
                           (run.path / "render").string()),
             std::string::npos)
       << r.output;
+  EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
+}
+
+// Drawing every frame again first removes an earlier rendering's pictures; other files in the folder stay.
+TEST(Render, RenderingEveryFrameAgainReplacesTheEarlierPictures) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  ASSERT_EQ(r.status, 0) << r.output;
+  fs::create_directories(run.path / "render");
+  std::ofstream(run.path / "render" / "render_00007.png") << "stale";
+  std::ofstream(run.path / "render" / "notes.txt") << "mine";
+  r = usph("render " + q(run.path) + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(run.path / "render" / "render_00007.png"));
+  EXPECT_TRUE(fs::exists(run.path / "render" / "notes.txt"));
   EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
 }
 
