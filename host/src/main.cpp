@@ -1,4 +1,5 @@
-// usph: the command-line host. `usph run SCENE`, `usph check SCENE`, `usph render RUN_DIR`, `usph study STUDY`, `usph plugins [--json]`.
+// usph: the command-line host: `usph run SCENE`, `usph check SCENE`, `usph render RUN_DIR`, `usph study STUDY`,
+// `usph plugins [--json]`.
 #include <unistd.h>
 
 #include <chrono>
