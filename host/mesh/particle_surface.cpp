@@ -142,6 +142,7 @@ double closing_offset_in_spacings(const SurfaceOptions& o) { return closing_offs
 
 ParticleSurface::ParticleSurface(const std::vector<std::array<double, 3>>& centres, const SurfaceOptions& o)
     : grid_(std::make_unique<Grid>()) {
+  if (const std::string problem = check_options(o); !problem.empty()) throw std::invalid_argument("ParticleSurface: " + problem);
   initialize_once();
   Built b = build(centres, o, closing_offset(o) * o.spacing);
   grid_->grid = b.grid;

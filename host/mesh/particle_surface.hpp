@@ -39,7 +39,7 @@ std::string check_options(const SurfaceOptions& o);
 
 class ParticleSurface {
  public:
-  // Precondition: check_options(o) is empty. An empty `centres` gives an empty surface.
+  // Throws std::invalid_argument when check_options(o) is not empty. An empty `centres` gives an empty surface.
   ParticleSurface(const std::vector<std::array<double, 3>>& centres, const SurfaceOptions& o);
   ~ParticleSurface();
   ParticleSurface(const ParticleSurface&) = delete;

@@ -1,13 +1,13 @@
 #include "image.hpp"
 
 #include <png.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
+
+#include "output.hpp"
 
 namespace usph::render {
 
@@ -65,23 +65,7 @@ std::string png_bytes(const Image& img) {
   return out;
 }
 
-void write_png(const Image& img, const std::filesystem::path& file) {
-  const std::string bytes = png_bytes(img);
-  const std::filesystem::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + file.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-}
+void write_png(const Image& img, const std::filesystem::path& file) { host::write_file_atomically(file, png_bytes(img)); }
 
 Image read_png(const std::filesystem::path& file) {
   FILE* fp = std::fopen(file.c_str(), "rb");

@@ -49,6 +49,19 @@ std::string available(const Frame& f) {
   return s;
 }
 
+// Bounds of the particles of f for which keep(i) holds.
+template <class Keep>
+Bounds bounds_of(const Frame& f, Keep&& keep) {
+  Bounds b;
+  for (int64_t i = 0; i < f.count; ++i)
+    if (keep(i))
+      for (size_t a = 0; a < 3; ++a) {
+        b.lo[a] = std::min(b.lo[a], f.position[size_t(i) * 3 + a]);
+        b.hi[a] = std::max(b.hi[a], f.position[size_t(i) * 3 + a]);
+      }
+  return b;
+}
+
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -95,23 +108,20 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
     const int s = set ? int(set->values[size_t(i)]) : 0;
     return !(s >= 0 && size_t(s) < is_boundary.size() && is_boundary[size_t(s)]);
   };
+  // The colour quantity of frame k; a frame without it ends the command with the arrays it has.
+  auto values_of = [&](const Frame& f, size_t k) {
+    auto v = colour_values(f, o.colour);
+    if (!v)
+      throw std::runtime_error("frame " + series[k].file.filename().string() + " has no '" + o.colour +
+                               "' to colour by (it has " + available(f) + ")");
+    return std::move(*v);
+  };
 
   // The view frames the first frame's particles (boundaries included, so the tank stays put).
   const Frame first = read_frame(series.front().file);
-  Bounds b;
-  for (int64_t i = 0; i < first.count; ++i)
-    for (int a = 0; a < 3; ++a) {
-      b.lo[size_t(a)] = std::min(b.lo[size_t(a)], first.position[size_t(i) * 3 + size_t(a)]);
-      b.hi[size_t(a)] = std::max(b.hi[size_t(a)], first.position[size_t(i) * 3 + size_t(a)]);
-    }
+  Bounds b = bounds_of(first, [](int64_t) { return true; });
   if (first.count == 0) b.lo = b.hi = {0, 0, 0};
-  Bounds walls;
-  for (int64_t i = 0; i < first.count; ++i)
-    if (!drawn(first, i))
-      for (int a = 0; a < 3; ++a) {
-        walls.lo[size_t(a)] = std::min(walls.lo[size_t(a)], first.position[size_t(i) * 3 + size_t(a)]);
-        walls.hi[size_t(a)] = std::max(walls.hi[size_t(a)], first.position[size_t(i) * 3 + size_t(a)]);
-      }
+  const Bounds walls = bounds_of(first, [&](int64_t i) { return !drawn(first, i); });
   const int pw = plot_width(o.width);
   const Camera cam = info.camera.given
                          ? scene_camera(info.camera.projection == "orthographic", info.camera.position, info.camera.target,
@@ -126,14 +136,9 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
     lo = o.colour == "velocity" ? 0.0 : 1e300, hi = -1e300;
     for (size_t k : todo) {
       const Frame f = k == 0 ? first : read_frame(series[k].file);
-      const auto v = colour_values(f, o.colour);
-      if (!v) {
-        err << "usph: error: frame " << series[k].file.filename().string() << " has no '" << o.colour
-            << "' to colour by (it has " << available(f) << ")\n";
-        return 1;
-      }
+      const std::vector<double> v = values_of(f, k);
       for (int64_t i = 0; i < f.count; ++i)
-        if (drawn(f, i) && std::isfinite((*v)[size_t(i)])) lo = std::min(lo, (*v)[size_t(i)]), hi = std::max(hi, (*v)[size_t(i)]);
+        if (drawn(f, i) && std::isfinite(v[size_t(i)])) lo = std::min(lo, v[size_t(i)]), hi = std::max(hi, v[size_t(i)]);
     }
     if (lo > hi) lo = 0.0, hi = 1.0;  // nothing drawn but walls
     if (!(hi > lo)) hi = lo + 1.0;
@@ -146,16 +151,11 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   so.quantity_label = label_of(o.colour), so.lo = lo, so.hi = hi;
   for (size_t k : todo) {
     const Frame f = k == 0 ? first : read_frame(series[k].file);
-    const auto v = colour_values(f, o.colour);
-    if (!v) {
-      err << "usph: error: frame " << series[k].file.filename().string() << " has no '" << o.colour
-          << "' to colour by (it has " << available(f) << ")\n";
-      return 1;
-    }
+    const std::vector<double> v = values_of(f, k);
     so.time = series[k].time;
     char name[32];
     std::snprintf(name, sizeof name, "render_%05zu.png", k);
-    write_png(splat(f, *v, cam, so), out_dir / name);
+    write_png(splat(f, v, cam, so), out_dir / name);
     if (!o.quiet && (todo.size() < 20 || k % 10 == 0 || k + 1 == series.size()))
       out << "usph: rendered " << (out_dir / name).string() << " (t = " << series[k].time << " s)\n";
   }

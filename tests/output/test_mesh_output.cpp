@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/command.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,38 +22,30 @@ namespace {
 
 const fs::path test_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "output";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "usph-mesh-test-XXXXXX").string();
-    if (::mkdtemp(templ.data())) path = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path.empty()) fs::remove_all(path, ec);
-  }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("usph-mesh-test") {}
 };
 
 TEST(MeshOutput, BallMeshReadByVtkIsClosedWithTheSpheresVolumeAndArea) {
   TempDir out;
-  ASSERT_FALSE(out.path.empty());
+  ASSERT_FALSE(out.path().empty());
   const auto run = test_support::run_command(std::string(USPH_EXE) + " run '" + (test_dir / "mesh_sphere_3d.yaml").string() +
-                                             "' --quiet --out '" + out.path.string() + "'");
+                                             "' --quiet --out '" + out.path().string() + "'");
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("usph: meshes: "), std::string::npos) << run.output;
   // Frames 0 and 1 (end 0.001 s at 1000 fps), both formats, and no temporary left beside them.
   for (const char* name : {"mesh_ball_00000.obj", "mesh_ball_00001.obj", "mesh_ball_00000.vdb", "mesh_ball_00001.vdb"})
-    EXPECT_TRUE(fs::exists(out.path / name)) << name;
-  for (const auto& e : fs::directory_iterator(out.path))
+    EXPECT_TRUE(fs::exists(out.path() / name)) << name;
+  for (const auto& e : fs::directory_iterator(out.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   // OpenVDB files open with the int32 magic 0x56444220.
-  std::ifstream vdb(out.path / "mesh_ball_00001.vdb", std::ios::binary);
+  std::ifstream vdb(out.path() / "mesh_ball_00001.vdb", std::ios::binary);
   int32_t magic = 0;
   vdb.read(reinterpret_cast<char*>(&magic), sizeof magic);
   EXPECT_EQ(magic, 0x56444220);
 
   const auto read = test_support::run_command("/usr/bin/python3 '" + (test_dir / "read_obj.py").string() + "' '" +
-                                              (out.path / "mesh_ball_00001.obj").string() + "'");
+                                              (out.path() / "mesh_ball_00001.obj").string() + "'");
   ASSERT_EQ(read.status, 0) << read.output;
   std::istringstream fields(read.output);
   long points = 0, triangles = 0, open_edges = -1;
@@ -70,22 +63,22 @@ TEST(MeshOutput, BallMeshReadByVtkIsClosedWithTheSpheresVolumeAndArea) {
 // so its mesh is the set's mesh, vertex for vertex.
 TEST(MeshOutput, BehaviorSelectionMeshesTheParticlesCarryingIt) {
   TempDir out;
-  ASSERT_FALSE(out.path.empty());
+  ASSERT_FALSE(out.path().empty());
   std::ifstream in(test_dir / "mesh_sphere_3d.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string from = "mesh: {sets: [ball], format: [obj, vdb]}";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "mesh: {sets: [ball], behaviors: [gravity], format: obj}");
-  std::ofstream(out.path / "scene.yaml") << text;
-  const auto run = test_support::run_command(std::string(USPH_EXE) + " run '" + (out.path / "scene.yaml").string() +
-                                             "' --quiet --out '" + (out.path / "run").string() + "'");
+  std::ofstream(out.path() / "scene.yaml") << text;
+  const auto run = test_support::run_command(std::string(USPH_EXE) + " run '" + (out.path() / "scene.yaml").string() +
+                                             "' --quiet --out '" + (out.path() / "run").string() + "'");
   ASSERT_EQ(run.status, 0) << run.output;
-  std::ifstream a(out.path / "run" / "mesh_ball_00000.obj"), b(out.path / "run" / "mesh_gravity_00000.obj");
+  std::ifstream a(out.path() / "run" / "mesh_ball_00000.obj"), b(out.path() / "run" / "mesh_gravity_00000.obj");
   std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
   ASSERT_FALSE(sa.empty());
   // Everything after the first (comment) line is the same mesh.
   EXPECT_EQ(sa.substr(sa.find('\n')), sb.substr(sb.find('\n')));
-  EXPECT_FALSE(fs::exists(out.path / "run" / "mesh_ball_00000.vdb"));
+  EXPECT_FALSE(fs::exists(out.path() / "run" / "mesh_ball_00000.vdb"));
 }
 
 }  // namespace

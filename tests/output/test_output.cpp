@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/command.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -49,21 +50,8 @@ std::string read_file(const fs::path& p) {
   return ss.str();
 }
 
-// A fresh folder under the system temp dir, removed with everything in it when the test ends.
-class TempDir {
- public:
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "usph-output-test-XXXXXX").string();
-    if (::mkdtemp(templ.data())) path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("usph-output-test") {}
 };
 
 struct FreeFall {

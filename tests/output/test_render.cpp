@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/command.hpp"
+#include "../common/temp_dir.hpp"
 #include "frame_reader.hpp"
 #include "image.hpp"
 #include "render_command.hpp"
@@ -24,16 +25,8 @@ namespace {
 
 const fs::path test_dir = fs::path(USPH_SOURCE_DIR) / "tests" / "output";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "usph-render-test-XXXXXX").string();
-    if (::mkdtemp(templ.data())) path = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path.empty()) fs::remove_all(path, ec);
-  }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("usph-render-test") {}
 };
 
 test_support::CommandResult usph(const std::string& args) { return test_support::run_command(std::string(USPH_EXE) + " " + args); }
@@ -50,15 +43,15 @@ long count_colour(const Image& img, Rgb c) {
 
 TEST(Render, ColumnPictureHasTheRequestedSizeAndCoversTheColumnsArea) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = usph("render " + q(run.path) + " --frame 0 --size 800x500 --color weight:fluid");
+  r = usph("render " + q(run.path()) + " --frame 0 --size 800x500 --color weight:fluid");
   ASSERT_EQ(r.status, 0) << r.output;
-  const Image img = read_png(run.path / "render" / "render_00000.png");
+  const Image img = read_png(run.path() / "render" / "render_00000.png");
   EXPECT_EQ(img.width, 800);
   EXPECT_EQ(img.height, 500);
   // The command fits its camera to frame 0's particles; the same fit here gives the pixels per metre.
-  const Frame f = read_frame(run.path / "frame_00000.vtp");
+  const Frame f = read_frame(run.path() / "frame_00000.vtp");
   Bounds b;
   for (int64_t i = 0; i < f.count; ++i)
     for (int a = 0; a < 3; ++a) {
@@ -74,11 +67,11 @@ TEST(Render, ColumnPictureHasTheRequestedSizeAndCoversTheColumnsArea) {
 
 TEST(Render, BallThroughTheScenesOrthographicCameraIsADiscOfItsRadius) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = usph("render " + q(run.path) + " --frame 1 --size 640x480 --out " + q(run.path / "pictures"));
+  r = usph("render " + q(run.path()) + " --frame 1 --size 640x480 --out " + q(run.path() / "pictures"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const Image img = read_png(run.path / "pictures" / "render_00001.png");
+  const Image img = read_png(run.path() / "pictures" / "render_00001.png");
   ASSERT_EQ(img.width, 640);
   ASSERT_EQ(img.height, 480);
   // Shaded spheres: every pixel below the text lines that is neither background nor text is the ball.
@@ -93,9 +86,9 @@ TEST(Render, BallThroughTheScenesOrthographicCameraIsADiscOfItsRadius) {
 
 TEST(Render, TruncatedFrameIsRefusedWithItsFileName) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  const fs::path frame = run.path / "frame_00001.vtp";
+  const fs::path frame = run.path() / "frame_00001.vtp";
   fs::resize_file(frame, fs::file_size(frame) / 2);
   try {
     read_frame(frame);
@@ -105,16 +98,16 @@ TEST(Render, TruncatedFrameIsRefusedWithItsFileName) {
     EXPECT_EQ(what.rfind(frame.string() + ": DataArray '", 0), 0u) << what;
     EXPECT_NE(what.find("(truncated?)"), std::string::npos) << what;
   }
-  r = usph("render " + q(run.path) + " --frame 1");
+  r = usph("render " + q(run.path()) + " --frame 1");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("usph: error: " + frame.string() + ": DataArray '"), std::string::npos) << r.output;
 }
 
 TEST(Render, FolderWithoutARunSaysWhatItLacks) {
   TempDir empty;
-  const auto r = usph("render " + q(empty.path));
+  const auto r = usph("render " + q(empty.path()));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("usph: error: " + (empty.path / "run.yaml").string() + " not found: is " + empty.path.string() +
+  EXPECT_NE(r.output.find("usph: error: " + (empty.path() / "run.yaml").string() + " not found: is " + empty.path().string() +
                           " the output folder of `usph run` (it holds run.yaml, particles.pvd and the frames)?"),
             std::string::npos)
       << r.output;
@@ -122,9 +115,9 @@ TEST(Render, FolderWithoutARunSaysWhatItLacks) {
 
 TEST(Render, QuantityTheFramesLackListsTheOnesTheyHave) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = usph("render " + q(run.path) + " --color temperature");
+  r = usph("render " + q(run.path()) + " --color temperature");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("usph: error: frame frame_00000.vtp has no 'temperature' to colour by (it has velocity, "),
             std::string::npos)
@@ -134,45 +127,45 @@ TEST(Render, QuantityTheFramesLackListsTheOnesTheyHave) {
 
 TEST(Render, MovieWithoutFfmpegNamesTheDebianPackageAndKeepsThePictures) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = test_support::run_command("env PATH=/nonexistent " + std::string(USPH_EXE) + " render " + q(run.path) + " --movie");
+  r = test_support::run_command("env PATH=/nonexistent " + std::string(USPH_EXE) + " render " + q(run.path()) + " --movie");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("usph: error: --movie needs ffmpeg, which is not on PATH: install the Debian package "
                           "(apt-get install ffmpeg) and run again; the PNG frames are in " +
-                          (run.path / "render").string()),
+                          (run.path() / "render").string()),
             std::string::npos)
       << r.output;
-  EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
+  EXPECT_TRUE(fs::exists(run.path() / "render" / "render_00001.png"));
 }
 
 // Drawing every frame again first removes an earlier rendering's pictures; other files in the folder stay.
 TEST(Render, RenderingEveryFrameAgainReplacesTheEarlierPictures) {
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  fs::create_directories(run.path / "render");
-  std::ofstream(run.path / "render" / "render_00007.png") << "stale";
-  std::ofstream(run.path / "render" / "notes.txt") << "mine";
-  r = usph("render " + q(run.path) + " --quiet");
+  fs::create_directories(run.path() / "render");
+  std::ofstream(run.path() / "render" / "render_00007.png") << "stale";
+  std::ofstream(run.path() / "render" / "notes.txt") << "mine";
+  r = usph("render " + q(run.path()) + " --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_FALSE(fs::exists(run.path / "render" / "render_00007.png"));
-  EXPECT_TRUE(fs::exists(run.path / "render" / "notes.txt"));
-  EXPECT_TRUE(fs::exists(run.path / "render" / "render_00001.png"));
+  EXPECT_FALSE(fs::exists(run.path() / "render" / "render_00007.png"));
+  EXPECT_TRUE(fs::exists(run.path() / "render" / "notes.txt"));
+  EXPECT_TRUE(fs::exists(run.path() / "render" / "render_00001.png"));
 }
 
 TEST(Render, MovieWithFfmpegHasEveryFrameAtTheRunsFrameRate) {
   if (find_on_path("ffmpeg").empty() || find_on_path("ffprobe").empty())
     GTEST_SKIP() << "ffmpeg is not installed (Debian package ffmpeg)";
   TempDir run;
-  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --end 0.005 --out " + q(run.path));
+  auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --end 0.005 --out " + q(run.path()));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = usph("render " + q(run.path) + " --movie --size 320x201 --quiet");  // an odd height is padded to even
+  r = usph("render " + q(run.path()) + " --movie --size 320x201 --quiet");  // an odd height is padded to even
   ASSERT_EQ(r.status, 0) << r.output;
   r = test_support::run_command("ffprobe -v error -show_entries stream=width,height,nb_frames,r_frame_rate -of csv " +
-                                q(run.path / "render" / "movie.mp4"));
+                                q(run.path() / "render" / "movie.mp4"));
   EXPECT_EQ(r.output, "stream,320,202,1000/1,6\n");  // frames 0 to 5 at the scene's 1000 fps
-  for (const auto& e : fs::directory_iterator(run.path / "render"))
+  for (const auto& e : fs::directory_iterator(run.path() / "render"))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 

@@ -2,6 +2,7 @@
 // the volume and area of the shapes they sample; bad options are refused with the words a scene error quotes.
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +106,7 @@ TEST(ParticleSurface, OptionsOutOfRangeAreNamed) {
   o.voxel = 0.5;
   o.smoothing = 11;
   EXPECT_EQ(usph::mesh::check_options(o), "smoothing must be 0 to 10 iterations");
+  EXPECT_THROW(ParticleSurface({{0.0, 0.0, 0.0}}, o), std::invalid_argument);
 }
 
 }  // namespace
