@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -41,6 +42,23 @@ void* Channel::data() {
     case ChannelType::int64: return longs_.data();
   }
   return nullptr;
+}
+
+size_t Channel::element_bytes() const {
+  return spec_.type == ChannelType::int32 || spec_.type == ChannelType::particle_index ? sizeof(int32_t) : 8;
+}
+
+void Channel::assign(int64_t elements, std::vector<int32_t> offsets, const void* data) {
+  const size_t values = size_t(elements) * spec_.components;
+  switch (spec_.type) {
+    case ChannelType::real: reals_.resize(values); break;
+    case ChannelType::int32:
+    case ChannelType::particle_index: ints_.resize(values); break;
+    case ChannelType::int64: longs_.resize(values); break;
+  }
+  elements_ = elements;
+  if (values > 0) std::memcpy(this->data(), data, values * element_bytes());
+  if (spec_.ragged) offsets_ = std::move(offsets);
 }
 
 void Channel::resize_flat(int64_t n) {

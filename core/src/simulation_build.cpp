@@ -194,6 +194,32 @@ void Simulation::prepare() {
 void Simulation::setup() {
   if (setup_done_) throw std::logic_error("setup called twice");
   prepare();
+  plan_neighbors();
+
+  // Canonical order by position (global id breaks exact ties), so that neighbor order and every sum are the
+  // same whatever order the particles were given in.
+  std::vector<int32_t> order(size_t(store_.size()));
+  std::iota(order.begin(), order.end(), 0);
+  const double* px[3] = {store_.x(0), store_.x(1), store_.x(2)};
+  const int64_t* ids = store_.ids();
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    for (int k = 2; k >= 0; --k)
+      if (px[k][a] != px[k][b]) return px[k][a] < px[k][b];
+    return ids[a] < ids[b];
+  });
+  store_.permute(order);
+
+  if (grid_) sort_and_build(true);
+  refresh_views();
+  build_clusters();
+  run_stage(USPH_STAGE_SETUP);
+  compute_initial_state();
+  setup_done_ = true;
+  // Without per-step lists, the setup lists go out of view (pair-pass contract item 3: outside setup, empty).
+  refresh_views();
+}
+
+void Simulation::plan_neighbors() {
   set_is_boundary_.assign(sets_.size(), 0);
   for (size_t s = 0; s < sets_.size(); ++s) set_is_boundary_[s] = sets_[s].boundary ? 1 : 0;
 
@@ -233,28 +259,6 @@ void Simulation::setup() {
       throw SetupError(e.what());
     }
   }
-
-  // Canonical order by position (global id breaks exact ties), so that neighbor order and every sum are the
-  // same whatever order the particles were given in.
-  std::vector<int32_t> order(size_t(store_.size()));
-  std::iota(order.begin(), order.end(), 0);
-  const double* px[3] = {store_.x(0), store_.x(1), store_.x(2)};
-  const int64_t* ids = store_.ids();
-  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
-    for (int k = 2; k >= 0; --k)
-      if (px[k][a] != px[k][b]) return px[k][a] < px[k][b];
-    return ids[a] < ids[b];
-  });
-  store_.permute(order);
-
-  if (grid_) sort_and_build(true);
-  refresh_views();
-  build_clusters();
-  run_stage(USPH_STAGE_SETUP);
-  compute_initial_state();
-  setup_done_ = true;
-  // Without per-step lists, the setup lists go out of view (pair-pass contract item 3: outside setup, empty).
-  refresh_views();
 }
 
 void Simulation::compute_initial_state() {
@@ -274,7 +278,8 @@ void Simulation::compute_initial_state() {
 }
 
 double Simulation::mean_neighbors() const {
-  if (!grid_) return 0.0;
+  // No lists yet: a run resumed from a checkpoint whose behaviors list neighbors only in setup.
+  if (!grid_ || grid_->offsets().size() < size_t(store_.size()) + 1) return 0.0;
   int64_t listed = 0;
   const int32_t* off = grid_->offsets().data();
   for (int32_t i = 0; i < store_.size(); ++i)

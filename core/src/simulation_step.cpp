@@ -680,7 +680,7 @@ void Simulation::check_outputs(const Call* call, int pass, uint32_t stage, int32
   }
 }
 
-void Simulation::advance_to(double t) {
+bool Simulation::advance_to(double t) {
   if (!setup_done_) throw std::logic_error("advance_to before setup");
   while (time_ < t) {
     const double limit = t - time_;
@@ -690,7 +690,10 @@ void Simulation::advance_to(double t) {
     }
     step(limit);
     if (last_limit_ == DtLimit::frame || last_dt_ == limit) time_ = t;
+    // After the landing above, so that a run resumed from here takes the very steps this one would have.
+    if (interrupt_ && interrupt_->load(std::memory_order_relaxed) && time_ < t) return false;
   }
+  return true;
 }
 
 }  // namespace usph::core

@@ -2,6 +2,10 @@
 // `usph plugins [--json]`.
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
+#include <optional>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +15,8 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include "checkpoint.hpp"
+#include "interrupt.hpp"
 #include "mesh_output.hpp"
 #include "output.hpp"
 #include "plugin_loader.hpp"
@@ -243,20 +249,67 @@ std::string clock_text(double s) {
   return buf;
 }
 
-int cmd_run(const std::string& file, const std::string& out, int threads, double end_override, bool quiet,
-            bool check_passes, const std::vector<std::string>& extra) {
+// The run's closing lines: where the stepping time went, then the summary.
+void print_summary(const core::Simulation& sim, const host::MeshWriter& meshes, const host::FrameWriter& writer,
+                   int64_t frames, double wall, const char* how = "done") {
+  if (sim.steps() > 0) {
+    // Where the stepping time went, per step (neighbor search, then each stage with passes).
+    static const char* names[USPH_STAGE_COUNT] = {"setup", "neighbors", "begin", "density", "state",
+                                                  "forces", "clusters", "solve", "integrate", "end"};
+    std::printf("usph: per step:");
+    const double n = double(sim.steps());
+    std::printf(" neighbors %.3f ms", 1e3 * sim.neighbor_seconds() / n);
+    for (uint32_t st = USPH_STAGE_BEGIN; st < USPH_STAGE_COUNT; ++st)
+      if (sim.stage_seconds(st) > 0.0) std::printf(", %s %.3f ms", names[st], 1e3 * sim.stage_seconds(st) / n);
+    std::printf("; mean neighbors %.1f\n", sim.mean_neighbors());
+  }
+  if (meshes.enabled() && meshes.particles_meshed() > 0)
+    std::printf("usph: meshes: %.1f ms per frame, %.1f ms per 100k particles meshed\n",
+                1e3 * meshes.seconds() / double(frames + 1), 1e8 * meshes.seconds() / double(meshes.particles_meshed()));
+  const std::string extra_stats = sim.behavior_summaries();
+  std::printf("usph: %s: %d particles, %lld steps, %.6g s simulated, wall %.3f s, %.4f ms/step (stepping only)%s%s; output %s\n",
+              how, sim.particles().size(), (long long)sim.steps(), sim.time(), wall,
+              sim.steps() ? 1e3 * sim.stepping_seconds() / double(sim.steps()) : 0.0, extra_stats.empty() ? "" : "; ",
+              extra_stats.c_str(), writer.main_output().string().c_str());
+  std::fflush(stdout);
+}
+
+struct RunOptions {
+  std::string out;
+  int threads = 0;
+  double end = 0.0;
+  bool quiet = false, check_passes = false;
+  bool resume = false;
+  std::string resume_dir;  // empty: the run's output folder
+};
+
+int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<std::string>& extra) {
   std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  if (opt.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
   host::PluginLoader loader;
   host::SceneSpec scene = load_scene(file, loader, extra);
-  if (end_override > 0.0) scene.end = end_override;
-  if (!out.empty()) scene.output_dir = out;
-  scene.check_passes = check_passes;
+  if (opt.end > 0.0) scene.end = opt.end;
+  if (!opt.out.empty()) scene.output_dir = opt.out;
+  if (opt.resume && !opt.resume_dir.empty()) {
+    if (!opt.out.empty() && fs::path(opt.out) != fs::path(opt.resume_dir))
+      throw std::runtime_error("--resume " + opt.resume_dir + " and --out " + opt.out +
+                               " name different folders: a resumed run writes on in the folder of its checkpoint");
+    scene.output_dir = opt.resume_dir;
+  }
+  scene.check_passes = opt.check_passes;
   auto sim = host::build_simulation(scene);
   sim->set_log([](int level, const std::string& msg) {
     std::cerr << "usph: " << (level >= USPH_LOG_ERROR ? "error: " : level == USPH_LOG_WARNING ? "warning: " : "") << msg << "\n";
   });
-  sim->setup();
+  const host::RunIdentity identity = host::identity_of(scene);
+  std::optional<host::Checkpoint> from;
+  if (opt.resume) {
+    from = host::load_newest_checkpoint(scene.output_dir, identity, std::cerr);
+    sim->restore(from->simulation_state);
+  } else {
+    sim->setup();
+  }
   const int nthreads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   std::cout << "usph: scene " << file << ", " << nthreads << " threads\n";
   std::cout << "plugins loaded:";
@@ -267,20 +320,36 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
       std::cout << "\n  " << b.loaded->desc.id << " " << b.loaded->desc.version << " (" << b.loaded->file.string() << ")";
     }
   // --quiet keeps what was loaded and the summary; the plan (passes per stage, channels) is for a normal run.
-  std::cout << "\n" << (quiet ? std::string() : sim->describe_plan()) << std::flush;
+  std::cout << "\n" << (opt.quiet ? std::string() : sim->describe_plan()) << std::flush;
 
   host::FrameWriter writer(scene.output_dir, scene.output_format == "vtk");
-  // A shorter rerun into the same folder must not leave the earlier run's later frames beside the new series.
-  if (const int removed = writer.remove_earlier_run(); removed > 0 && !quiet)
+  if (from) {
+    writer.restore_state(from->output_state);
+    const int removed = writer.tidy_for_resume(int(from->frame));
+    std::cout << "usph: resuming from " << from->file.string() << " at t = " << from->time << " s (frame "
+              << from->frame << ", step " << from->steps << ")";
+    if (removed > 0) std::cout << "; removed " << removed << " files the interrupted run left past it";
+    std::cout << "\n";
+  } else if (const int removed = writer.remove_earlier_run(); removed > 0 && !opt.quiet) {
+    // A shorter rerun into the same folder must not leave the earlier run's later frames beside the new series.
     std::cout << "usph: removed " << removed << " files of an earlier run from " << writer.dir().string() << "\n";
+  }
   host::write_run_info(host::run_info_of(scene), writer.dir());
   host::MeshWriter meshes(scene, writer.dir());
-  writer.write(*sim, 0);
-  meshes.write(*sim, 0);
-  const bool tty = !quiet && ::isatty(STDERR_FILENO);
+  if (!from) {
+    writer.write(*sim, 0);
+    meshes.write(*sim, 0);
+  }
+  host::Checkpointer checkpoints(scene, writer.dir(), identity);
+  if (scene.checkpoint.enabled)
+    if (const std::string lost = sim->unsaved_instances(); !lost.empty())
+      std::cerr << "usph: warning: " << lost << " keep per-instance state they cannot save (ABI before 1.3, no "
+                << "save_state): a run resumed from a checkpoint restarts them from create()\n";
+  const bool tty = !opt.quiet && ::isatty(STDERR_FILENO);
   const int64_t frames = std::max<int64_t>(1, int64_t(std::ceil(scene.end * scene.fps - 1e-9)));
   const auto wall0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  const int64_t steps0 = sim->steps();
   double last_draw = -1.0;
   int64_t frame = 0;
   auto progress = [&](bool force) {
@@ -288,22 +357,46 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
     if (!force && now - last_draw < 0.25) return;
     last_draw = now;
     const double done = sim->time() / scene.end;
-    const double sps = now > 0 ? double(sim->steps()) / now : 0.0;
+    const double sps = now > 0 ? double(sim->steps() - steps0) / now : 0.0;
     const double eta = done > 0 ? now * (1.0 - done) / done : 0.0;
     std::fprintf(stderr, "\r  t %.4f / %.4f s  frame %lld/%lld  %.1f steps/s  dt %.2e s  ETA %s   ", sim->time(),
                  scene.end, (long long)frame, (long long)frames, sps, sim->last_dt(), clock_text(eta).c_str());
     std::fflush(stderr);
   };
-  if (tty) sim->set_step_observer([&] { progress(false); });
+  host::InterruptGuard interrupts;
+  std::atomic<bool>& pause = host::InterruptGuard::pause_flag();
+  sim->set_interrupt(&pause);
+  sim->set_step_observer([&] {
+    if (tty) progress(false);
+    if (checkpoints.due_by_clock()) pause.store(true);
+  });
+  // Ctrl-C or SIGTERM: a checkpoint at the step reached, the summary and how to go on, then 128 + the signal.
+  auto stop_for_signal = [&](int64_t last_frame) {
+    if (tty) std::fputs("\n", stderr);
+    const fs::path saved = checkpoints.write(*sim, writer, last_frame);
+    print_summary(*sim, meshes, writer, frames, elapsed(), "interrupted");
+    const int sig = host::InterruptGuard::signal_received();
+    std::cerr << "usph: interrupted by " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << " at t = " << sim->time()
+              << " s (frame " << last_frame << " of " << frames << " written); state saved to " << saved.string()
+              << "\nusph: resume with: usph run " << file << " --resume " << writer.dir().string() << "\n";
+    return 128 + sig;
+  };
   try {
-    for (frame = 1; frame <= frames; ++frame) {
+    for (frame = from ? from->frame + 1 : 1; frame <= frames; ++frame) {
       const double t = std::min(scene.end, double(frame) / scene.fps);
-      sim->advance_to(t);
+      while (!sim->advance_to(t)) {
+        if (host::InterruptGuard::signal_received()) return stop_for_signal(frame - 1);
+        // Paused by the wall clock: a checkpoint between steps, then on to the frame.
+        checkpoints.write(*sim, writer, frame - 1);
+        pause.store(host::InterruptGuard::signal_received() != 0);
+      }
       writer.write(*sim, int(frame));
       meshes.write(*sim, int(frame));
+      if (host::InterruptGuard::signal_received()) return stop_for_signal(frame);
+      if (checkpoints.due_after_frame(frame) || checkpoints.due_by_clock()) checkpoints.write(*sim, writer, frame);
       if (tty)
         progress(true);
-      else if (!quiet)
+      else if (!opt.quiet)
         std::cout << "frame " << frame << "/" << frames << "  t = " << sim->time() << " s  steps " << sim->steps()
                   << "  dt " << sim->last_dt() << " s (" << core::to_string(sim->last_limit()) << ")\n" << std::flush;
     }
@@ -313,26 +406,7 @@ int cmd_run(const std::string& file, const std::string& out, int threads, double
     throw;
   }
   if (tty) std::fputs("\n", stderr);
-  if (sim->steps() > 0) {
-    // Where the stepping time went, per step (neighbor search, then each stage with passes).
-    static const char* names[USPH_STAGE_COUNT] = {"setup", "neighbors", "begin", "density", "state",
-                                                  "forces", "clusters", "solve", "integrate", "end"};
-    std::printf("usph: per step:");
-    const double n = double(sim->steps());
-    std::printf(" neighbors %.3f ms", 1e3 * sim->neighbor_seconds() / n);
-    for (uint32_t st = USPH_STAGE_BEGIN; st < USPH_STAGE_COUNT; ++st)
-      if (sim->stage_seconds(st) > 0.0) std::printf(", %s %.3f ms", names[st], 1e3 * sim->stage_seconds(st) / n);
-    std::printf("; mean neighbors %.1f\n", sim->mean_neighbors());
-  }
-  if (meshes.enabled() && meshes.particles_meshed() > 0)
-    std::printf("usph: meshes: %.1f ms per frame, %.1f ms per 100k particles meshed\n",
-                1e3 * meshes.seconds() / double(frames + 1), 1e8 * meshes.seconds() / double(meshes.particles_meshed()));
-  const double wall = elapsed();
-  const std::string extra_stats = sim->behavior_summaries();
-  std::printf("usph: done: %d particles, %lld steps, %.6g s simulated, wall %.3f s, %.4f ms/step (stepping only)%s%s; output %s\n",
-              sim->particles().size(), (long long)sim->steps(), sim->time(), wall,
-              sim->steps() ? 1e3 * sim->stepping_seconds() / double(sim->steps()) : 0.0, extra_stats.empty() ? "" : "; ",
-              extra_stats.c_str(), writer.main_output().string().c_str());
+  print_summary(*sim, meshes, writer, frames, elapsed());
   return 0;
 }
 
@@ -344,17 +418,20 @@ int main(int argc, char** argv) {
   std::vector<std::string> plugin_dirs;
   app.add_option("--plugin-path", plugin_dirs, "extra plugin folder (repeatable), searched after USPH_PLUGIN_PATH");
 
-  std::string scene, out;
-  int threads = 0;
-  double end = 0.0;
-  bool quiet = false, json = false, check_passes = false;
+  std::string scene;
+  RunOptions ro_run;
+  bool json = false;
   CLI::App* run = app.add_subcommand("run", "run a scene, writing VTK frames, a .pvd series and stats.csv");
   run->add_option("scene", scene, "scene YAML file")->required();
-  run->add_option("--out", out, "output folder (default: the scene's output.dir, else out/<scene name>)");
-  run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  run->add_option("--end", end, "override the scene's end time, s")->check(CLI::PositiveNumber);
-  run->add_flag("--quiet", quiet, "no per-frame lines or progress");
-  run->add_flag("--check-passes", check_passes,
+  run->add_option("--out", ro_run.out, "output folder (default: the scene's output.dir, else out/<scene name>)");
+  run->add_option("--threads", ro_run.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--end", ro_run.end, "override the scene's end time, s")->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", ro_run.quiet, "no per-frame lines or progress");
+  CLI::Option* resume = run->add_option("--resume", ro_run.resume_dir,
+                                        "continue from the newest valid checkpoint in DIR (default: the run's output "
+                                        "folder), written by output.checkpoint or by Ctrl-C")
+                            ->expected(0, 1);
+  run->add_flag("--check-passes", ro_run.check_passes,
                 "check every pass's outputs for NaN or infinity on every step (slower), so a blow-up names the pass "
                 "that wrote the first non-finite value; without it only the retry after a non-finite step is checked");
   CLI::App* check = app.add_subcommand("check", "validate a scene without running it");
@@ -386,7 +463,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*run) return cmd_run(scene, out, threads, end, quiet, check_passes, plugin_dirs);
+    if (*run) {
+      ro_run.resume = resume->count() > 0;
+      return cmd_run(scene, ro_run, plugin_dirs);
+    }
     if (*check) return cmd_check(scene, plugin_dirs);
     if (*plugins) return cmd_plugins(json, plugin_dirs);
     if (*rend) {

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "usph/state.hpp"
+
 namespace fs = std::filesystem;
 
 namespace usph::host {
@@ -50,8 +52,8 @@ std::string FrameWriter::stats_header(const core::Simulation& sim) {
 }
 
 int FrameWriter::remove_earlier_run() {
-  static const std::regex own(R"((frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb)))"
-                              R"(|\.(frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb))\.tmp\d+)");
+  static const std::regex own(R"((frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb)|checkpoint_\d{10}\.usph))"
+                              R"(|\.(frame_\d{5}\.vtp|particles\.pvd|stats\.csv|run\.yaml|mesh_[A-Za-z0-9_-]+_\d{5}\.(obj|vdb)|checkpoint_\d{10}\.usph)\.tmp\d+)");
   int removed = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir_, ec)) {
@@ -60,6 +62,46 @@ int FrameWriter::remove_earlier_run() {
     if (fs::remove(e.path(), ec)) ++removed;
   }
   return removed;
+}
+
+int FrameWriter::tidy_for_resume(int last) {
+  static const std::regex temporary(R"(\..+\.tmp\d+)");
+  static const std::regex numbered(R"((frame|mesh_[A-Za-z0-9_-]+)_(\d{5,})\.(vtp|obj|vdb))");
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    std::smatch m;
+    const bool stale = std::regex_match(name, temporary) ||
+                       (std::regex_match(name, m, numbered) && std::stoll(m[2].str()) > last);
+    if (e.is_regular_file() && stale && fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
+std::string FrameWriter::save_state() const {
+  sdk::StateWriter w;
+  w.put(uint64_t(frames_.size()));
+  for (const auto& [t, name] : frames_) {
+    w.put(t);
+    w.put_string(name);
+  }
+  w.put_string(stats_);
+  return w.take();
+}
+
+void FrameWriter::restore_state(const std::string& bytes) {
+  sdk::StateReader r(bytes.data(), bytes.size());
+  const uint64_t n = r.get<uint64_t>("the frame count");
+  // Each entry takes at least 16 bytes: a larger count is damage, refused before anything is allocated.
+  if (n > r.remaining() / 16) throw std::runtime_error("the checkpoint lists " + std::to_string(n) + " frames in " + std::to_string(r.remaining()) + " bytes");
+  frames_.clear();
+  for (uint64_t k = 0; k < n; ++k) {
+    const double t = r.get<double>("a frame time");
+    frames_.emplace_back(t, r.get_string("a frame name"));
+  }
+  stats_ = r.get_string("stats.csv");
+  r.expect_end("the output state");
 }
 
 std::string FrameWriter::frame_name(int index) const {

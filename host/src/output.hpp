@@ -20,6 +20,12 @@ class FrameWriter {
   // Removes what an earlier run left in the folder that this run will not rewrite: files matching the run's own
   // names only (frame_NNNNN.vtp, particles.pvd, stats.csv and their temporaries); returns how many.
   int remove_earlier_run();
+  // A resumed run (checkpoint.cpp): removes the temporaries a killed run left and every frame or mesh file past
+  // frame `last` (the resumed run writes them again); returns how many files it removed.
+  int tidy_for_resume(int last);
+  // What the series and stats.csv hold so far, as bytes for a checkpoint, and back.
+  std::string save_state() const;
+  void restore_state(const std::string& bytes);
   // Writes frame `index` at the simulation's current time and appends its stats rows.
   void write(const core::Simulation& sim, int index);
   const std::filesystem::path& dir() const { return dir_; }

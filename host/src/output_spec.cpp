@@ -1,4 +1,4 @@
-// The scene's `output` (frames, format, surface meshes) and `render` (camera) settings.
+// The scene's `output` (frames, format, surface meshes, checkpoints) and `render` (camera) settings.
 #include <algorithm>
 #include <cmath>
 
@@ -76,11 +76,33 @@ void parse_mesh(const Parser& p, const YAML::Node& m, SceneSpec& scene) {
   }
 }
 
+void parse_checkpoint(const Parser& p, const YAML::Node& c, SceneSpec& scene) {
+  CheckpointSpec& spec = scene.checkpoint;
+  spec.pos = Parser::pos(c);
+  p.expect_map(c, "'checkpoint'");
+  p.check_keys(c, {"every_frames", "every_seconds", "keep"}, "'checkpoint'");
+  auto integer = [&](const YAML::Node& n, const char* key, double hi, const char* what) {
+    const double v = p.number_in(n, key, 1.0, hi, false, what);
+    if (v != std::floor(v)) p.fail(n, std::string("expected an integer for '") + key + "', got '" + n.Scalar() + "'");
+    return int(v);
+  };
+  const YAML::Node frames = c["every_frames"], seconds = c["every_seconds"];
+  if (frames && seconds)
+    p.fail(seconds, "give 'every_frames' or 'every_seconds', not both (a checkpoint after every N frames, or once S "
+                    "seconds of wall clock have passed)");
+  if (!frames && !seconds)
+    p.fail(c, "expected 'every_frames: N' (after every N-th frame) or 'every_seconds: S' (wall clock) in 'checkpoint'");
+  if (frames) spec.every_frames = integer(frames, "every_frames", 1e6, "a frame count from 1 to 10^6");
+  if (seconds) spec.every_seconds = p.number_in(seconds, "every_seconds", 0.0, 1e7, true, "wall-clock seconds > 0");
+  if (c["keep"]) spec.keep = integer(c["keep"], "keep", 1000.0, "how many checkpoints to keep, 1 to 1000");
+  spec.enabled = true;
+}
+
 }  // namespace
 
 void parse_output(const Parser& p, const YAML::Node& out, SceneSpec& scene) {
   p.expect_map(out, "'output'");
-  p.check_keys(out, {"dir", "format", "mesh"}, "'output'");
+  p.check_keys(out, {"dir", "format", "mesh", "checkpoint"}, "'output'");
   if (out["dir"]) scene.output_dir = p.string(out["dir"], "dir");
   if (out["format"]) {
     scene.output_format = p.string(out["format"], "format");
@@ -88,6 +110,7 @@ void parse_output(const Parser& p, const YAML::Node& out, SceneSpec& scene) {
       p.fail(out["format"], "unknown output format '" + scene.output_format + "' (expected vtk or none)");
   }
   if (const YAML::Node m = out["mesh"]) parse_mesh(p, m, scene);
+  if (const YAML::Node c = out["checkpoint"]) parse_checkpoint(p, c, scene);
 }
 
 void parse_render(const Parser& p, const YAML::Node& r, SceneSpec& scene) {

@@ -104,6 +104,17 @@ struct MeshOutputSpec {
   SourcePos pos;
 };
 
+// `output: {checkpoint: {every_frames: N | every_seconds: S, keep: K}}`: the whole state, written atomically to
+// DIR/checkpoint_NNNNNNNNNN.usph (N: steps taken) after every N-th frame, or between steps once S seconds of wall
+// clock have passed since the last one; the newest K are kept (checkpoint.cpp).
+struct CheckpointSpec {
+  bool enabled = false;
+  int every_frames = 0;      // > 0: after each N-th frame
+  double every_seconds = 0;  // > 0: wall clock, s
+  int keep = 2;
+  SourcePos pos;
+};
+
 // `render: {camera: {...}}`: the camera `usph render` uses (written to run.yaml beside the frames).
 struct CameraSpec {
   bool given = false;
@@ -131,6 +142,7 @@ struct SceneSpec {
   std::filesystem::path output_dir;
   std::string output_format = "vtk";
   MeshOutputSpec mesh;
+  CheckpointSpec checkpoint;
   CameraSpec camera;
   std::vector<std::filesystem::path> plugin_paths;
   std::vector<BehaviorSpec> behaviors;

@@ -58,6 +58,8 @@ constexpr usph_behavior_desc make_elastic() {
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   d.create = &usph::sdk::create_state<Instance>;
   d.destroy = &usph::sdk::destroy_state<Instance>;
+  d.save_state = &usph::sdk::save_state<Instance>;
+  d.load_state = &usph::sdk::load_state<Instance>;
   return d;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <usph/sdk.hpp>
+#include <usph/state.hpp>
 
 namespace usph_elastic {
 
@@ -189,6 +190,9 @@ struct Instance {
   bool warned_no_lists = false;
   double lattice_correction = 0.0;  // |L|_2 of a particle inside a full lattice (0: not computed yet)
   BodySums bodies;
+  // Checkpoints (ABI 1.3): the warning flag; the lattice value is recomputed and the body sums are per step.
+  void save(usph::sdk::StateWriter& w) const { w.put(uint8_t(warned_no_lists)); }
+  void load(usph::sdk::StateReader& r) { warned_no_lists = r.get<uint8_t>("the elastic warning flag") != 0; }
 };
 
 inline constexpr int solid_state = 1, degenerate_state = 2;

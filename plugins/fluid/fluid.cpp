@@ -99,6 +99,8 @@ usph_behavior_desc make_fluid() {
   d.create = &usph::sdk::create_state<Instance>;
   d.destroy = &usph::sdk::destroy_state<Instance>;
   d.summary = &summary;
+  d.save_state = &usph::sdk::save_state<Instance>;
+  d.load_state = &usph::sdk::load_state<Instance>;
   return d;
 }
 
@@ -107,6 +109,30 @@ const usph_behavior_desc* const behaviors[] = {&fluid};
 const usph_library_desc library = usph::sdk::library("usph-fluid", "1.1.0", behaviors);
 
 }  // namespace
+
+void Instance::save(usph::sdk::StateWriter& w) const {
+  w.put(derived_c);
+  w.put(uint8_t(dfsph));
+  const Dfsph& s = solver;
+  for (int64_t v : {s.density_solves, s.divergence_solves, s.density_iterations, s.divergence_iterations}) w.put(v);
+  w.put(int32_t(s.max_density_iterations));
+  w.put(int32_t(s.max_divergence_iterations));
+  w.put(uint8_t(s.warned_density));
+  w.put(uint8_t(s.warned_divergence));
+}
+
+void Instance::load(usph::sdk::StateReader& r) {
+  derived_c = r.get<double>("the derived speed of sound");
+  dfsph = r.get<uint8_t>("the solver flag") != 0;
+  Dfsph& s = solver;
+  for (int64_t* v : {&s.density_solves, &s.divergence_solves, &s.density_iterations, &s.divergence_iterations})
+    *v = r.get<int64_t>("a DFSPH counter");
+  s.max_density_iterations = r.get<int32_t>("a DFSPH counter");
+  s.max_divergence_iterations = r.get<int32_t>("a DFSPH counter");
+  s.warned_density = r.get<uint8_t>("a DFSPH flag") != 0;
+  s.warned_divergence = r.get<uint8_t>("a DFSPH flag") != 0;
+}
+
 }  // namespace usph_fluid
 
 const usph_library_desc* usph_fluid_entry(uint32_t, uint32_t, const usph_host_api*) { return &usph_fluid::library; }

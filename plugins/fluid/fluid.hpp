@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <usph/sdk.hpp>
+#include <usph/state.hpp>
 
 namespace usph_fluid {
 
@@ -125,6 +126,9 @@ struct Instance {
   std::vector<Packed> packed;
   std::vector<PackedState> state;
   Dfsph solver;
+  // Checkpoints (ABI 1.3): what setup derived and the solver's counters; the per-step buffers are rebuilt.
+  void save(usph::sdk::StateWriter& w) const;
+  void load(usph::sdk::StateReader& r);
 };
 
 inline Instance& instance(const usph_pass_context& c) { return *static_cast<Instance*>(c.instance); }

@@ -132,4 +132,49 @@ void move_rigidly(const usph_pass_context& ctx) {
   }
 }
 
+namespace {
+void put_motion(usph::sdk::StateWriter& w, const Motion& m) {
+  for (const Eigen::Vector3d* v : {&m.centre, &m.velocity, &m.momentum})
+    for (int a = 0; a < 3; ++a) w.put((*v)[a]);
+  for (int c = 0; c < 4; ++c) w.put(m.orientation.coeffs()[c]);
+}
+Motion get_motion(usph::sdk::StateReader& r) {
+  Motion m;
+  for (Eigen::Vector3d* v : {&m.centre, &m.velocity, &m.momentum})
+    for (int a = 0; a < 3; ++a) (*v)[a] = r.get<double>("a rigid body's motion");
+  for (int c = 0; c < 4; ++c) m.orientation.coeffs()[c] = r.get<double>("a rigid body's orientation");
+  return m;
+}
+}  // namespace
+
+void Instance::save(usph::sdk::StateWriter& w) const {
+  w.put(uint64_t(bodies.size()));
+  for (const Body& b : bodies) {
+    w.put(uint8_t(b.live));
+    w.put(b.mass);
+    for (int k = 0; k < 9; ++k) w.put(b.inertia.data()[k]);
+    for (const Eigen::Vector3d* v : {&b.force, &b.torque})
+      for (int a = 0; a < 3; ++a) w.put((*v)[a]);
+    put_motion(w, b.now);
+    put_motion(w, b.next);
+  }
+}
+
+void Instance::load(usph::sdk::StateReader& r) {
+  const uint64_t n = r.get<uint64_t>("the rigid body count");
+  // Each body takes 337 bytes: a count beyond what is left is damage, refused before anything is allocated.
+  if (n > r.remaining() / 337) throw std::runtime_error("rigid state: " + std::to_string(n) + " bodies in " +
+                                                        std::to_string(r.remaining()) + " bytes");
+  bodies.assign(size_t(n), Body{});
+  for (Body& b : bodies) {
+    b.live = r.get<uint8_t>("a rigid body's flag") != 0;
+    b.mass = r.get<double>("a rigid body's mass");
+    for (int k = 0; k < 9; ++k) b.inertia.data()[k] = r.get<double>("a rigid body's inertia");
+    for (Eigen::Vector3d* v : {&b.force, &b.torque})
+      for (int a = 0; a < 3; ++a) (*v)[a] = r.get<double>("a rigid body's force");
+    b.now = get_motion(r);
+    b.next = get_motion(r);
+  }
+}
+
 }  // namespace usph_rigid

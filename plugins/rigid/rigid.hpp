@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <usph/sdk.hpp>
+#include <usph/state.hpp>
 
 namespace usph_rigid {
 
@@ -101,6 +102,9 @@ struct Body {
 // Per-instance state: one body per set index.
 struct Instance {
   std::vector<Body> bodies;
+  // Checkpoints (ABI 1.3): every body, field by field (Eigen types are not trivially copyable).
+  void save(usph::sdk::StateWriter& w) const;
+  void load(usph::sdk::StateReader& r);
 };
 
 inline Instance& instance(const usph_pass_context& ctx) { return *static_cast<Instance*>(ctx.instance); }

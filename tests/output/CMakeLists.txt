@@ -12,3 +12,6 @@ add_dependencies(test_render usph gravity fluid)
 add_test(NAME ParaviewOpenRun.HidesTheBoundaryAndSavesAScreenshot
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_open_run.sh $<TARGET_FILE:usph>)
 set_tests_properties(ParaviewOpenRun.HidesTheBoundaryAndSavesAScreenshot PROPERTIES LABELS output SKIP_RETURN_CODE 77 TIMEOUT 300)
+# Checkpoints: kill -9 and Ctrl-C mid-run, resume, byte-equal output; refusal of another scene's or build's.
+usph_add_gtest(test_checkpoint LABEL output SOURCES test_checkpoint.cpp)
+add_dependencies(test_checkpoint usph gravity fluid rigid)

@@ -115,6 +115,9 @@ const std::vector<std::string> error_scenes = {
     "camera_at_target",              // a camera must look somewhere
     "set_inside_earlier_sets",       // a set whose shape earlier sets hold entirely
     "pinned_without_box_or_until",   // pinned: {} says neither where nor until when
+    "checkpoint_both_triggers",      // every_frames and every_seconds together
+    "checkpoint_no_trigger",         // a checkpoint that says neither when
+    "checkpoint_keep_zero",          // keep at least one
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

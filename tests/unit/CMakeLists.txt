@@ -5,6 +5,7 @@ usph_add_gtest(test_scheduler LABEL unit SOURCES test_scheduler.cpp LIBS usph_co
 usph_add_gtest(test_integrator LABEL unit SOURCES test_integrator.cpp LIBS usph_core)
 usph_add_gtest(test_timeline LABEL unit SOURCES test_timeline.cpp LIBS usph_core)
 usph_add_gtest(test_blending LABEL unit SOURCES test_blending.cpp LIBS usph_core)
+usph_add_gtest(test_checkpoint_state LABEL unit SOURCES test_checkpoint_state.cpp LIBS usph_core)
 usph_add_gtest(test_sdk_helpers LABEL unit SOURCES test_sdk_helpers.cpp LIBS usph_sdk)
 usph_add_gtest(test_expression LABEL unit SOURCES test_expression.cpp LIBS usph_host)
 

@@ -16,7 +16,8 @@
  *
  * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d and usph_behavior_desc.summary, names
  * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE; 1.2 appends
- * usph_pass_context.pinned and period_origin. A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
+ * usph_pass_context.pinned and period_origin; 1.3 appends usph_behavior_desc.save_state and load_state (instance
+ * state for checkpoints). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -62,7 +63,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 2
+#define USPH_ABI_MINOR 3
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -334,6 +335,18 @@ typedef struct usph_behavior_desc {
   /* 1.1, optional: run statistics for the run's summary line (a solver's iteration counts), one line of plain
    * text written into buf (NUL-terminated, at most size bytes). Called once, serially, at the end of a run. */
   usph_status (*summary)(void* instance, char* buf, uint32_t size);
+
+  /* 1.3, optional (both or neither): the instance's state as bytes, for checkpoints (`output.checkpoint`,
+   * `usph run --resume`). Everything the behavior keeps outside channels that a later step reads: what create()
+   * and the setup stage computed (a resumed run runs neither setup nor its hooks) and what steps changed (a rigid
+   * body's motion, a solver's counters). Channels are saved by the host. Both are called serially between steps.
+   * save_state: with buf NULL and capacity 0 it writes the size it needs into *size; then with a buffer of that
+   * capacity it writes the bytes and their count into *size. load_state: once, after create() on a resumed run,
+   * with exactly what save_state wrote (from another process of the same plugin build); it checks every length
+   * and returns USPH_INVALID_ARGUMENT on bytes it cannot use. A behavior with create() but no save_state
+   * restarts from create() on resume, and the host warns (usph::sdk::save_state / load_state, state.hpp). */
+  usph_status (*save_state)(void* instance, void* buf, uint64_t capacity, uint64_t* size);
+  usph_status (*load_state)(void* instance, const void* buf, uint64_t size);
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {

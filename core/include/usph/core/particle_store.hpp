@@ -67,6 +67,13 @@ class Channel {
   // Ragged channels with no elements for n particles.
   void reset_ragged(int64_t particles);
 
+  // Bytes per element of one component (8 for real and int64, 4 for the int32 types).
+  size_t element_bytes() const;
+  // Replaces the contents with `elements` elements per component from `data` (component-major, as data() lays
+  // them out; elements * components * element_bytes() bytes) and, for ragged channels, their offsets. The caller
+  // has checked the lengths (a checkpoint's loader).
+  void assign(int64_t elements, std::vector<int32_t> offsets, const void* data);
+
   // new_to_old[i] is the old index of the particle that becomes i; old_to_new its inverse.
   void permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new);
 

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -18,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "usph/abi.h"
@@ -128,8 +130,25 @@ class Simulation {
   // densities and state channels. Throws PluginError on plugin failure.
   void setup();
 
-  // Steps until time() == t exactly (the last step lands on t).
-  void advance_to(double t);
+  // Steps until time() == t exactly (the last step lands on t). Returns false when the interrupt flag (below)
+  // was raised: it then returns after the step in progress, between steps, where save_state() may be called.
+  bool advance_to(double t);
+  // A flag (set from a signal handler, say) that advance_to reads after every step; nullptr: none.
+  void set_interrupt(const std::atomic<bool>* flag) { interrupt_ = flag; }
+
+  // ---- checkpoints (simulation_checkpoint.cpp) ----
+  // The whole state between steps, as bytes: every channel (scratch ones too, so a plugin that reads one across
+  // steps still resumes exactly), the clock, the step-size controller's state, the pin releases still due and each
+  // behavior instance's own bytes (ABI 1.3 save_state). Only after setup() or restore(). Throws PluginError when
+  // a behavior's save_state fails.
+  std::string save_state() const;
+  // Instead of setup(): prepare(), then the state save_state() wrote for the same scene and build. Throws
+  // SetupError naming what differs (particle count, a channel's name, type or length, a behavior) and what the
+  // bytes lack where they are short or damaged; PluginError when a behavior's load_state refuses its bytes.
+  void restore(std::string_view bytes);
+  // Behaviors that keep per-instance state (create()) but cannot save it (no save_state: ABI before 1.3):
+  // a resumed run restarts them from create(). "id (file), id (file)"; empty when none.
+  std::string unsaved_instances() const;
 
   // ---- inspection ----
   double time() const { return time_; }
@@ -169,6 +188,7 @@ class Simulation {
   friend struct HostApi;
 
   void allocate_channels();
+  void plan_neighbors();
   void create_instances();
   void plan_blend();
   void evaluate_blend(bool first);
@@ -216,6 +236,7 @@ class Simulation {
   int64_t next_global_id_ = 0;
   std::function<void(int, const std::string&)> log_;
   std::function<void()> observer_;
+  const std::atomic<bool>* interrupt_ = nullptr;
   // First plugin failure inside a parallel stage (under a mutex).
   struct Failure;
   std::unique_ptr<Failure> failure_;
