@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -23,6 +24,16 @@ double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 constexpr int32_t chunk = 256;
+
+// Chunks of [0, n) in parallel, or one after another (check_writes: a kernel's writes are told apart by chunk).
+template <class F>
+void for_chunks(int32_t n, int32_t grain, bool serial, F&& f) {
+  if (!serial) {
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, grain), f);
+    return;
+  }
+  for (int32_t b = 0; b < n; b += grain) f(tbb::blocked_range<int32_t>(b, std::min(n, b + grain), grain));
+}
 
 const char* stage_label(uint32_t s) {
   static const char* names[USPH_STAGE_COUNT] = {"setup", "neighbors", "begin", "density", "state",
@@ -223,13 +234,14 @@ void Simulation::run_pass_all(Call& c, uint32_t p) {
   const int32_t count = pd.kind == USPH_PASS_CLUSTER ? c.ctx.cluster_count : store_.size();
   const int32_t grain = pd.kind == USPH_PASS_CLUSTER ? 1 : chunk;
   std::atomic<int64_t> chunks{0};
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, count, grain), [&](const tbb::blocked_range<int32_t>& r) {
+  const bool serial = settings_.check_writes && pd.kind != USPH_PASS_CLUSTER;
+  for_chunks(count, grain, serial, [&](const tbb::blocked_range<int32_t>& r) {
     chunks.fetch_add(1, std::memory_order_relaxed);
     usph_pass_context x = c.ctx;
     x.begin = r.begin();
     x.end = r.end();
     x.host_context = &c.contexts[p];
-    const usph_status st = pd.kernel(&x);
+    const usph_status st = serial ? call_checked(c, p, x) : pd.kernel(&x);
     if (st != USPH_OK) fail_plugin(c, int(p), pd.name, pd.stage, st);
     if (checking_ && pd.kind != USPH_PASS_CLUSTER) check_outputs(&c, int(p), pd.stage, r.begin(), r.end());
   });
@@ -276,7 +288,7 @@ void Simulation::run_stage(uint32_t stage) {
   // Per chunk, every active behavior's kernel for this stage in turn, while the chunk is in cache.
   if (n_items > 0 && !failure_->failed) {
     std::atomic<int64_t> chunks{0};
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, store_.size(), chunk), [&](const tbb::blocked_range<int32_t>& r) {
+    for_chunks(store_.size(), chunk, settings_.check_writes, [&](const tbb::blocked_range<int32_t>& r) {
       chunks.fetch_add(1, std::memory_order_relaxed);
       for (int k = 0; k < n_items; ++k) {
         Call& c = *items[k].call;
@@ -285,7 +297,7 @@ void Simulation::run_stage(uint32_t stage) {
         x.begin = r.begin();
         x.end = r.end();
         x.host_context = &c.contexts[items[k].pass];
-        const usph_status st = pd.kernel(&x);
+        const usph_status st = settings_.check_writes ? call_checked(c, items[k].pass, x) : pd.kernel(&x);
         if (checking_) check_outputs(&c, int(items[k].pass), stage, r.begin(), r.end());
         if (st != USPH_OK) {
           fail_plugin(c, int(items[k].pass), pd.name, stage, st);
@@ -678,6 +690,55 @@ void Simulation::check_outputs(const Call* call, int pass, uint32_t stage, int32
       return;
     }
   }
+}
+
+// ---- the gather-only check (check_writes) ----------------------------------------------------------------------
+
+usph_status Simulation::call_checked(const Call& c, uint32_t p, const usph_pass_context& x) {
+  write_shadow_.resize(size_t(store_.channel_count()));
+  for (ChannelId k = 0; k < store_.channel_count(); ++k) {
+    const Channel& ch = store_.channel(k);
+    const size_t bytes = size_t(ch.elements()) * ch.spec().components * ch.element_bytes();
+    write_shadow_[size_t(k)].assign(static_cast<const char*>(ch.data()), bytes);
+  }
+  const usph_pass_desc& pd = c.desc->passes[p];
+  const usph_status st = pd.kernel(&x);
+  for (ChannelId k = 0; k < store_.channel_count(); ++k) {
+    const Channel& ch = store_.channel(k);
+    const ChannelSpec& sp = ch.spec();
+    const size_t eb = ch.element_bytes();
+    const std::string& before = write_shadow_[size_t(k)];
+    const int64_t elements = ch.elements();
+    // The chunk's own elements: its particles, or the ragged elements they own.
+    const int64_t lo = sp.ragged ? ch.offsets()[size_t(x.begin)] : x.begin;
+    const int64_t hi = sp.ragged ? ch.offsets()[size_t(x.end)] : x.end;
+    const auto* now = static_cast<const char*>(ch.data());
+    auto same = [&](int64_t from, int64_t to, uint32_t comp) {
+      const size_t at = (size_t(comp) * size_t(elements) + size_t(from)) * eb;
+      return to <= from || std::memcmp(now + at, before.data() + at, size_t(to - from) * eb) == 0;
+    };
+    for (uint32_t comp = 0; comp < sp.components; ++comp) {
+      if (same(0, lo, comp) && same(hi, elements, comp)) continue;
+      for (int64_t e = 0; e < elements; ++e) {
+        if (e == lo) e = hi;
+        if (e >= elements) break;
+        if (same(e, e + 1, comp)) continue;
+        const auto& off = ch.offsets();
+        const int64_t particle =
+            sp.ragged ? int64_t(std::upper_bound(off.begin(), off.end(), int32_t(e)) - off.begin()) - 1 : e;
+        static const char* axis[3] = {"x", "y", "z"};
+        std::ostringstream os;
+        os << "behavior '" << c.desc->id << "' (" << c.source << ") pass '" << pd.name << "' (stage "
+           << stage_label(pd.stage) << ") wrote particle " << particle << " (global id " << store_.ids()[particle]
+           << "), outside its range [" << x.begin << ", " << x.end << "), in channel " << sp.name
+           << (sp.components == 3 ? std::string(" ") + axis[comp] : sp.components > 1 ? "[" + std::to_string(comp) + "]" : "")
+           << ": a kernel writes only the particles of its range (gather, never scatter; abi.h, pair passes 5), "
+           << "or its chunks race when they run in parallel";
+        throw PluginError(os.str());
+      }
+    }
+  }
+  return st;
 }
 
 bool Simulation::advance_to(double t) {

@@ -278,7 +278,7 @@ struct RunOptions {
   std::string out;
   int threads = 0;
   double end = 0.0;
-  bool quiet = false, check_passes = false;
+  bool quiet = false, check_passes = false, check_writes = false;
   bool resume = false;
   std::string resume_dir;  // empty: the run's output folder
 };
@@ -298,6 +298,7 @@ int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<st
     scene.output_dir = opt.resume_dir;
   }
   scene.check_passes = opt.check_passes;
+  scene.check_writes = opt.check_writes;
   auto sim = host::build_simulation(scene);
   sim->set_log([](int level, const std::string& msg) {
     std::cerr << "usph: " << (level >= USPH_LOG_ERROR ? "error: " : level == USPH_LOG_WARNING ? "warning: " : "") << msg << "\n";
@@ -431,6 +432,9 @@ int main(int argc, char** argv) {
                                         "continue from the newest valid checkpoint in DIR (default: the run's output "
                                         "folder), written by output.checkpoint or by Ctrl-C")
                             ->expected(0, 1);
+  run->add_flag("--check-writes", ro_run.check_writes,
+                "debug the gather-only contract: run each kernel's chunks one after another and stop, naming the "
+                "behavior, pass, particle and channel, when a kernel changes a particle outside its range (slow)");
   run->add_flag("--check-passes", ro_run.check_passes,
                 "check every pass's outputs for NaN or infinity on every step (slower), so a blow-up names the pass "
                 "that wrote the first non-finite value; without it only the retry after a non-finite step is checked");

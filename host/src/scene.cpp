@@ -465,6 +465,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   s.cfl = scene.cfl;
   s.max_speed = scene.max_speed;
   s.check_passes = scene.check_passes;
+  s.check_writes = scene.check_writes;
   s.period_min = scene.period_min;
   s.period_length = scene.period_length;
   auto sim = std::make_unique<core::Simulation>(s);

@@ -148,6 +148,7 @@ struct SceneSpec {
   std::vector<BehaviorSpec> behaviors;
   std::vector<SetSpec> sets;
   bool check_passes = false;  // from `usph run --check-passes`, not from the file
+  bool check_writes = false;  // from `usph run --check-writes`
 };
 
 // `output` and `render` of the scene settings (output_spec.cpp), and the names `output.mesh` selects, checked once

@@ -140,7 +140,8 @@ inline double sound_speed(const usph_pass_context& c, int32_t i) {
 
 // The pair loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at load time (its 32 vector
 // registers remove the force loop's register spills), so the plugin stays portable.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: its runtime is not up when the clones' ifunc resolvers run at load, and they crash.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define USPH_FLUID_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #else
 #define USPH_FLUID_CLONES

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,42 @@ TEST(PluginFailure, ThrowingKernelStopsWithBehaviorFilePassAndExceptionText) {
       << what;
   EXPECT_NE(what.find("exception: boom"), std::string::npos) << what;
   EXPECT_EQ(sim.steps(), 0);
+}
+
+// A pair kernel that adds to its neighbors (a scatter): its chunks race in parallel, unseen by the host (the
+// ThreadSanitizer build of CI runs this test on its own and expects TSan's report of that race in scatter.cpp)...
+std::string run_scatter(bool check_writes, int64_t* steps = nullptr) {
+  usph::host::PluginLoader loader;
+  const std::string f = fixture("abi_fx_scatter.so");
+  EXPECT_TRUE(loader.load(f).ok());
+  SimulationSettings s;
+  s.check_writes = check_writes;
+  Simulation sim(s);
+  const int set = sim.add_set("water", false);
+  const int call = sim.add_behavior(&loader.find("abi_scatter")->desc, f);
+  sim.use(set, sim.add_instance("scatterer", call, {}));
+  sim.add_particles(set, lattice(8, 0.01));
+  sim.setup();
+  const std::string what = error_of(sim, 0.01);
+  if (steps) *steps = sim.steps();
+  return what;
+}
+
+TEST(PluginFailure, ScatteringKernelRunsUnseenWithoutTheWriteCheck) { EXPECT_EQ(run_scatter(false), ""); }
+
+// ...and the write check (check_writes) stops it at the first particle it changes outside its chunk.
+TEST(PluginFailure, ScatteringKernelIsStoppedByTheWriteCheckNamingParticleAndChannel) {
+  int64_t steps = -1;
+  const std::string what = run_scatter(true, &steps);
+  const std::string f = fixture("abi_fx_scatter.so");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(what, m, std::regex(
+      "behavior 'abi_scatter' \\(" + f + "\\) pass 'scatter' \\(stage forces\\) wrote particle (\\d+) \\(global id \\d+\\), "
+      "outside its range \\[0, 256\\), in channel acceleration y: a kernel writes only the particles of its range "
+      "\\(gather, never scatter; abi.h, pair passes 5\\), or its chunks race when they run in parallel")))
+      << what;
+  EXPECT_GE(std::stoi(m[1].str()), 256);
+  EXPECT_EQ(steps, 0);
 }
 
 class NanFixture : public ::testing::Test {

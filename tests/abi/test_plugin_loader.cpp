@@ -264,7 +264,7 @@ TEST(PluginLoaderDiscover, PutsNonPluginsIntoSkippedAndPluginsIntoCandidates) {
                        "abi_fx_builtin_channel.so", "abi_fx_create_fails.so", "abi_fx_dup_a.so", "abi_fx_dup_b.so",
                        "abi_fx_good.so", "abi_fx_init_failed.so", "abi_fx_nan.so", "abi_fx_newer_minor.so",
                        "abi_fx_null_kernel.so", "abi_fx_oversized_behavior.so", "abi_fx_oversized_library.so",
-                       "abi_fx_real_size4.so", "abi_fx_screen.so", "abi_fx_shape_a.so", "abi_fx_shape_b.so",
+                       "abi_fx_real_size4.so", "abi_fx_scatter.so", "abi_fx_screen.so", "abi_fx_shape_a.so", "abi_fx_shape_b.so",
                        "abi_fx_throws.so", "abi_fx_unadvertised.so"}));
   // Discovery only screens: nothing is registered.
   EXPECT_TRUE(loader.behaviors().empty());

@@ -175,3 +175,15 @@ TEST(FluidConformance, SameResultWithOneAndTwoThreads) {
   };
   EXPECT_EQ(final_state(1), final_state(2));
 }
+
+// The gather-only contract (abi.h, pair passes 5), checked by the host's write check: every fluid kernel, WCSPH and
+// DFSPH, changes only the particles of its own chunk. At d = 0.03 m the shear box has 1089 particles: five chunks.
+TEST(FluidConformance, KernelsWriteOnlyTheirOwnRange) {
+  for (const std::string fluid : {"viscosity: 1.0e-3", "viscosity: 1.0e-3, pressure_solver: dfsph"}) {
+    auto run = validation::load(shear_box(fluid, ""), 0.03, [](usph::host::SceneSpec& s) { s.check_writes = true; });
+    run->sim->setup();
+    EXPECT_NO_THROW(run->sim->advance_to(0.05)) << fluid;
+    EXPECT_GT(run->sim->steps(), 2) << fluid;
+    EXPECT_GT(run->sim->particles().size(), 512) << "the scene must span more than two chunks";
+  }
+}

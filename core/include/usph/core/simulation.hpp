@@ -41,6 +41,11 @@ struct SimulationSettings {
   // Check every pass's outputs for non-finite values (built-ins and behaviors' real channels) on every attempt,
   // not only on the retry after a non-finite step; the diagnostic then names the pass that wrote one first.
   bool check_passes = false;
+  // Debug mode for the gather-only contract (abi.h, pair passes 5): every pass kernel runs on its chunks one after
+  // another, and every channel outside the chunk is compared with a copy taken before the call; a kernel that
+  // changed a particle outside its range stops the run with a PluginError naming behavior, pass, particle and
+  // channel. Slow (a copy of the store per chunk): for testing plugins on small scenes.
+  bool check_writes = false;
   std::array<double, 3> period_min{};
   std::array<double, 3> period_length{};  // > 0: periodic axis
 };
@@ -248,6 +253,9 @@ class Simulation {
   void flush_reports(const char* where);
   void begin_checked_attempt();
   void check_outputs(const Call* call, int pass, uint32_t stage, int32_t begin, int32_t end);
+  // check_writes: one kernel call on [begin, end) between a copy of every channel and the comparison with it.
+  usph_status call_checked(const Call& call, uint32_t pass, const usph_pass_context& x);
+  std::vector<std::string> write_shadow_;
 };
 
 }  // namespace usph::core
