@@ -1,6 +1,7 @@
 // Simulation: the state between steps as bytes (save_state) and a run restarted from them (restore), for the
 // host's checkpoints. A restored run skips the setup stage: what setup computed lives in channels (saved here) or
 // in behavior instances (saved through ABI 1.3 save_state), so the next step sees exactly what it would have seen.
+#include <cmath>
 #include <sstream>
 
 #include "call.hpp"
@@ -165,6 +166,28 @@ void Simulation::restore(std::string_view bytes) {
         differs("channel '" + name + "' holds " + std::to_string(size) + " bytes for " + std::to_string(elements) + " elements");
       ch.assign(elements, std::move(offsets), data);
     }
+    // Indices that the host and the plugins follow must point inside the store (found by fuzzing the restore).
+    std::vector<int32_t> per_set(sets_.size(), 0);
+    for (int32_t i = 0; i < n; ++i) {
+      const int32_t s = store_.sets()[i];
+      if (s < 0 || size_t(s) >= sets_.size()) differs("particle " + std::to_string(i) + " is of set " + std::to_string(s) + ", and the scene has " + std::to_string(sets_.size()) + " sets");
+      ++per_set[size_t(s)];
+    }
+    // Between steps positions and velocities are finite (a step that makes them otherwise is rolled back).
+    for (int a = 0; a < 3; ++a)
+      for (int32_t i = 0; i < n; ++i)
+        if (!std::isfinite(store_.x(a)[i]) || !std::isfinite(store_.v(a)[i]))
+          differs("particle " + std::to_string(i) + " has a non-finite position or velocity");
+    for (size_t s = 0; s < sets_.size(); ++s)
+      if (per_set[s] != sets_[s].count) differs("set '" + sets_[s].name + "' holds " + std::to_string(per_set[s]) + " of its particles, not " + std::to_string(sets_[s].count));
+    for (ChannelId k = 0; k < store_.channel_count(); ++k) {
+      const Channel& ch = store_.channel(k);
+      if (ch.spec().type != ChannelType::particle_index) continue;
+      const int32_t* v = ch.ints();
+      const int64_t values = ch.elements() * ch.spec().components;
+      for (int64_t e = 0; e < values; ++e)
+        if (v[e] >= n) differs("particle-index channel '" + ch.spec().name + "' holds index " + std::to_string(v[e]) + " of " + std::to_string(n) + " particles");
+    }
     if (const uint64_t C = r.get<uint64_t>("the behavior count"); C != calls_.size())
       differs("it has " + std::to_string(C) + " behaviors, this run " + std::to_string(calls_.size()));
     for (auto& cp : calls_) {
@@ -188,7 +211,6 @@ void Simulation::restore(std::string_view bytes) {
     if (dynamic_cast<const SimulationError*>(&e)) throw;
     throw SetupError(std::string("the checkpoint's simulation state is damaged: ") + e.what());
   }
-  for (size_t s = 0; s < sets_.size(); ++s) set_is_boundary_[s] = sets_[s].boundary ? 1 : 0;
   refresh_views();
   build_clusters();
   setup_done_ = true;

@@ -21,7 +21,16 @@ if [ -z "${DISPLAY:-}" ]; then
   fi
   runner=(xvfb-run -a)
 fi
-out="$("${runner[@]}" pvpython "$src/tools/paraview/open_run.py" "$tmp/run" --screenshot "$tmp/shot.png" --size 320x200 2>&1)"
+# Debian's ParaView under Xvfb aborts now and then at start (SIGABRT, about one start in ten under load): a second
+# try, with the first one's output shown.
+for try in 1 2; do
+  if out="$("${runner[@]}" pvpython "$src/tools/paraview/open_run.py" "$tmp/run" --screenshot "$tmp/shot.png" --size 320x200 2>&1)"; then
+    break
+  fi
+  echo "pvpython failed (try $try of 2):"
+  echo "$out" | tail -5
+  [ "$try" = 2 ] && exit 1
+done
 echo "$out"
 grep -q "open_run.py: 1250 particles shown at t = 0.001 s (frame 1 of 2)" <<<"$out"
 # PNG header: width and height are big-endian at bytes 16-23.

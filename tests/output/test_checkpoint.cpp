@@ -66,18 +66,20 @@ const fs::path& reference_run() {
   return dir.path();
 }
 
-// Every frame, the .pvd and stats.csv of `dir` equal the reference run's, byte for byte; no temporary is left.
-void expect_same_as_reference(const fs::path& dir) {
+// Every frame, the .pvd and stats.csv of `dir` equal the reference run's, byte for byte, and run.yaml too when
+// the run was of the same scene file (it names the scene); no temporary is left.
+void expect_same_as_reference(const fs::path& dir, bool same_scene_file = true) {
   const fs::path ref = reference_run() / "run";
   int compared = 0;
   for (const auto& e : fs::directory_iterator(ref)) {
     const std::string name = e.path().filename().string();
     if (name.rfind("checkpoint_", 0) == 0) continue;  // they hold wall-clock timings
+    if (name == "run.yaml" && !same_scene_file) continue;
     ASSERT_TRUE(fs::exists(dir / name)) << name << " missing after the resume";
     EXPECT_TRUE(read_file(e.path()) == read_file(dir / name)) << name << " differs from the uninterrupted run's";
     ++compared;
   }
-  EXPECT_EQ(compared, 9 + 3);  // frames 0..8, particles.pvd, stats.csv, run.yaml
+  EXPECT_EQ(compared, 9 + 2 + (same_scene_file ? 1 : 0));  // frames 0..8, particles.pvd, stats.csv, run.yaml
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
 }
@@ -137,6 +139,29 @@ TEST(Checkpoint, SigintWritesACheckpointSaysHowToResumeAndExits130) {
   const auto r = test_support::run_command(std::string(USPH_EXE) + " run " + quoted(scene) + " --resume " + quoted(out) + " --quiet --threads 2");
   ASSERT_EQ(r.status, 0) << r.output;
   expect_same_as_reference(out);
+}
+
+// every_seconds pauses the run between steps, mid-frame, to write a checkpoint: the run's output is unchanged by
+// it, and a run resumed from such a checkpoint writes the same output again.
+TEST(Checkpoint, ClockCheckpointsMidFrameChangeNothingAndResume) {
+  test_support::TempDir dir("usph-ckpt-clock");
+  std::string text = read_file(scene);
+  text.replace(text.find("{every_frames: 2, keep: 2}"), 26, "{every_seconds: 0.05, keep: 50}");
+  const fs::path clock_scene = dir.path() / "clock.yaml";
+  write_bytes(clock_scene, text);
+  const fs::path out = dir.path() / "run";
+  const std::string line = std::string(USPH_EXE) + " run " + quoted(clock_scene) + " --out " + quoted(out) + " --quiet --threads 2";
+  const auto r = test_support::run_command(line);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto files = checkpoints_in(out);
+  ASSERT_GE(files.size(), 2u) << "a one-second run should pause for a checkpoint every 0.05 s of wall clock";
+  expect_same_as_reference(out, false);
+  // Resume from the second: everything after it is written again, byte-equal.
+  for (size_t k = 2; k < files.size(); ++k) fs::remove(files[k]);
+  const auto again = test_support::run_command(line + " --resume");
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("usph: resuming from " + files[1].string()), std::string::npos) << again.output;
+  expect_same_as_reference(out, false);
 }
 
 TEST(Checkpoint, KeepsTheNewestTwo) {
