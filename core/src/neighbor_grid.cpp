@@ -198,7 +198,7 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
         }
         return a;
       });
-  const int64_t limit = dims == 3 ? max_cells_3d : max_cells_2d;
+  const int64_t limit = max_cells(dims);
   for (int a = 0; a < 3; ++a) {
     if (a >= dims) {
       origin_[size_t(a)] = 0.0;
@@ -234,6 +234,8 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
     }
   });
 }
+
+int64_t NeighborGrid::max_cells(int dimensions) { return dimensions == 3 ? max_cells_3d : max_cells_2d; }
 
 void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t>& new_to_old) {
   compute_keys(x, n);

@@ -67,8 +67,9 @@ void parse_mesh(const Parser& p, const YAML::Node& m, SceneSpec& scene) {
   }
   if (m["radius"]) spec.radius = p.number_in(m["radius"], "radius", 0.5, 4.0, false, "a sphere radius in [0.5, 4] particle spacings");
   if (m["voxel"])
-    spec.voxel = p.number_in(m["voxel"], "voxel", 0.0, spec.radius / 1.5, true,
-                             "a voxel edge in (0, radius / 1.5] particle spacings (OpenVDB skips spheres under 1.5 voxels)");
+    spec.voxel = p.number_in(m["voxel"], "voxel", 0.1, spec.radius / 1.5, false,
+                             "a voxel edge in [0.1, radius / 1.5] particle spacings (OpenVDB skips spheres under 1.5 "
+                             "voxels; a finer voxel multiplies the mesh's memory and time by 1/voxel^2)");
   if (const YAML::Node sm = m["smoothing"]) {
     const double v = p.number_in(sm, "smoothing", 0.0, 10.0, false, "0 to 10 smoothing iterations");
     if (v != std::floor(v)) p.fail(sm, "expected an integer for 'smoothing', got '" + sm.Scalar() + "'");

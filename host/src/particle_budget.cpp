@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "usph/core/neighbor_grid.hpp"
 
 namespace usph::host {
 
@@ -91,6 +92,41 @@ void check_particle_budget(const SceneSpec& scene) {
   if (total > 2.0e9 || (memory > 0.0 && total * bytes_per_particle_estimate > 0.8 * memory))
     throw SceneError(at + what + ", more than this machine's " + bytes_text(memory) +
                      " of memory can hold; raise particle_spacing or shrink the shape");
+}
+
+void check_grid_extent(const SceneSpec& scene) {
+  // A grid exists when a behavior has a pair pass or a setup hook (which sees every particle's list).
+  bool grid = false;
+  for (const auto& b : scene.behaviors) {
+    const usph_behavior_desc& d = b.loaded->desc;
+    grid |= (d.hook_stages & (1u << USPH_STAGE_SETUP)) != 0;
+    for (uint32_t p = 0; p < d.pass_count; ++p) grid |= d.passes[p].kind == USPH_PASS_PAIR;
+  }
+  if (!grid || scene.sets.empty()) return;
+  const double support = scene.support_factor * scene.spacing;
+  const double limit = double(core::NeighborGrid::max_cells(scene.dimensions) - 2);
+  for (int a = 0; a < scene.dimensions; ++a) {
+    if (scene.period_length[size_t(a)] > 0.0) continue;
+    double lo = 0, hi = 0;
+    size_t low_set = 0, high_set = 0;
+    for (size_t k = 0; k < scene.sets.size(); ++k) {
+      const ShapeSpec& sh = scene.sets[k].shape;
+      const double pad = sh.kind == ShapeSpec::Kind::box && sh.hollow ? sh.layers * scene.spacing : 0.0;
+      const double l = sh.kind == ShapeSpec::Kind::sphere ? sh.center[size_t(a)] - sh.radius : sh.min[size_t(a)] - pad;
+      const double h = sh.kind == ShapeSpec::Kind::sphere ? sh.center[size_t(a)] + sh.radius : sh.max[size_t(a)] + pad;
+      if (k == 0 || l < lo) lo = l, low_set = k;
+      if (k == 0 || h > hi) hi = h, high_set = k;
+    }
+    if ((hi - lo) / support + 2.0 <= limit) continue;
+    const SetSpec& far = scene.sets[high_set];
+    throw SceneError(scene.file.string() + ":" + std::to_string(far.shape.pos.line) + ":" +
+                     std::to_string(far.shape.pos.column) + ": error: the sets span " + number_text(hi - lo) +
+                     " m along " + std::string(1, char('x' + a)) + " (set '" + scene.sets[low_set].name + "' from " +
+                     number_text(lo) + " m to set '" + far.name + "' at " + number_text(hi) +
+                     " m), more than the neighbor grid addresses: " + number_text(limit, "%.0f") +
+                     " cells of the support radius " + number_text(support, "%g") + " m, " +
+                     number_text(limit * support) + " m; bring the sets closer or raise particle_spacing");
+  }
 }
 
 }  // namespace usph::host

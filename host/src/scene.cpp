@@ -478,6 +478,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
       if (bs.tracks[k]) sim->set_property_track(instance_of[b], uint32_t(k), *bs.tracks[k]);
   }
   check_particle_budget(scene);
+  check_grid_extent(scene);
   std::vector<int> set_index(scene.sets.size());
   OccupiedSpace occupied(scene.spacing);
   for (size_t k = 0; k < scene.sets.size(); ++k) {

@@ -172,6 +172,9 @@ std::string particle_budget(const SceneSpec& scene);
 // Throws SceneError (at the largest set's shape) when the scene needs more particles than max_particles, than int32
 // indices address, or than about 80 % of the machine's memory holds (particle_budget.cpp).
 void check_particle_budget(const SceneSpec& scene);
+// Throws SceneError (at the shape of the set farthest out) when the sets' shapes span more support radii along a
+// non-periodic axis than the neighbor grid addresses, and a behavior of the scene lists neighbors.
+void check_grid_extent(const SceneSpec& scene);
 // About how many bytes the engine needs per particle (channels, neighbor lists, rollback copies).
 inline constexpr double bytes_per_particle_estimate = 500.0;
 // The most frames a run may write (end x fps).

@@ -118,6 +118,8 @@ const std::vector<std::string> error_scenes = {
     "checkpoint_both_triggers",      // every_frames and every_seconds together
     "checkpoint_no_trigger",         // a checkpoint that says neither when
     "checkpoint_keep_zero",          // keep at least one
+    "mesh_voxel_too_fine",           // a voxel far below the spacing: memory and time by 1/voxel^2
+    "grid_extent_too_large",         // sets 100 km apart at a 2 mm support: more cells than the grid addresses
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -1,4 +1,4 @@
-# expect: mesh_voxel_too_coarse.yaml:6:49: error: 'voxel' = 0.8 is out of range: expected a voxel edge in (0, radius / 1.5] particle spacings (OpenVDB skips spheres under 1.5 voxels)
+# expect: mesh_voxel_too_coarse.yaml:6:49: error: 'voxel' = 0.8 is out of range: expected a voxel edge in [0.1, radius / 1.5] particle spacings (OpenVDB skips spheres under 1.5 voxels; a finer voxel multiplies the mesh's memory and time by 1/voxel^2)
 scene:
   dimensions: 3
   end: 1

@@ -63,6 +63,8 @@ class NeighborGrid {
   int64_t pair_count() const { return int64_t(neighbors_.size()); }
   int64_t cell_count() const { return int64_t(cell_keys_.size()); }
   const GridSettings& settings() const { return settings_; }
+  // Cells a Morton key addresses along one non-periodic axis (2^21 in 3D, 2^31 in 2D), margins included.
+  static int64_t max_cells(int dimensions);
   // Cell edge per axis (>= H; periodic axes divide their period evenly).
   double cell_size(int axis) const { return cell_[size_t(axis)]; }
 
