@@ -19,17 +19,18 @@ if [ -z "${DISPLAY:-}" ]; then
     echo "SKIP: no DISPLAY and no xvfb-run (Debian package xvfb) for Debian's X-only ParaView"
     exit 77
   fi
-  runner=(xvfb-run -a)
+  runner=(xvfb-run -a -s "-screen 0 1280x1024x24")
 fi
-# Debian's ParaView under Xvfb aborts now and then at start (SIGABRT, about one start in ten under load): a second
-# try, with the first one's output shown.
-for try in 1 2; do
+# Under load Debian's ParaView sometimes finds no X server at the display xvfb-run gave it ("bad X server connection",
+# then SIGABRT; 1 start in 3 with both cores busy): up to three tries, a pause between, each failure shown.
+for try in 1 2 3; do
   if out="$("${runner[@]}" pvpython "$src/tools/paraview/open_run.py" "$tmp/run" --screenshot "$tmp/shot.png" --size 320x200 2>&1)"; then
     break
   fi
-  echo "pvpython failed (try $try of 2):"
-  echo "$out" | tail -5
-  [ "$try" = 2 ] && exit 1
+  echo "pvpython failed (try $try of 3): $(grep -o 'bad X server connection' <<<"$out" | head -1)"
+  echo "$out" | tail -3
+  [ "$try" = 3 ] && exit 1
+  sleep 2
 done
 echo "$out"
 grep -q "open_run.py: 1250 particles shown at t = 0.001 s (frame 1 of 2)" <<<"$out"
