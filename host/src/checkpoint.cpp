@@ -170,7 +170,7 @@ fs::path Checkpointer::write(const core::Simulation& sim, const FrameWriter& wri
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint_%010lld.usph", (long long)sim.steps());
   const fs::path path = dir_ / name;
-  write_file_atomically(path, file);
+  write_file_atomically(path, file, true);
   last_wall_ = wall_now();
   const auto files = checkpoint_files(dir_);
   std::error_code ec;

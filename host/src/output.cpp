@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "usph/state.hpp"
@@ -17,7 +18,18 @@ namespace fs = std::filesystem;
 
 namespace usph::host {
 
-void write_file_atomically(const fs::path& path, const std::string& content) {
+namespace {
+// fsync of an open file or folder; throws naming it.
+void sync_path(const fs::path& p, int flags) {
+  const int fd = ::open(p.c_str(), flags);
+  const bool ok = fd >= 0 && ::fsync(fd) == 0;
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
+  if (!ok) throw std::runtime_error("cannot flush " + p.string() + " to disk: " + std::strerror(err));
+}
+}  // namespace
+
+void write_file_atomically(const fs::path& path, const std::string& content, bool durable) {
   const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -31,11 +43,21 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
     }
   }
   std::error_code ec;
+  if (durable) {
+    try {
+      sync_path(tmp, O_RDONLY);
+    } catch (...) {
+      fs::remove(tmp, ec);
+      throw;
+    }
+  }
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
   }
+  // The rename itself lives in the folder's entry: flushed too.
+  if (durable) sync_path(path.parent_path().empty() ? fs::path(".") : path.parent_path(), O_RDONLY | O_DIRECTORY);
 }
 
 FrameWriter::FrameWriter(fs::path dir, bool vtk) : dir_(std::move(dir)), vtk_(vtk) {

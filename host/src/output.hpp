@@ -12,7 +12,9 @@
 namespace usph::host {
 
 // Writes `content` to `path` atomically (temporary file in the same folder, then rename). Throws on failure.
-void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+// durable: the file and then its folder are flushed to disk (fsync) too, so that a machine that goes down right
+// after keeps it (checkpoints); frames need only survive a killed process, which the rename alone gives.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content, bool durable = false);
 
 class FrameWriter {
  public:
