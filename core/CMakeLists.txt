@@ -6,7 +6,8 @@ add_library(usph_core STATIC
   src/simulation_build.cpp
   src/simulation_blend.cpp
   src/simulation_step.cpp
-  src/simulation_checkpoint.cpp)
+  src/simulation_checkpoint.cpp
+  src/simulation_pass_checks.cpp)
 add_library(usph::core ALIAS usph_core)
 target_include_directories(usph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usph_core PUBLIC usph_sdk TBB::tbb)

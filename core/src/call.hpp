@@ -10,6 +10,9 @@
 
 namespace usph::core {
 
+// "setup", "neighbors", ... for messages and the plan ("?" past the last stage).
+const char* stage_label(uint32_t stage);
+
 struct Simulation::HostContext {
   Simulation* sim = nullptr;
   int call = -1;

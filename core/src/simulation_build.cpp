@@ -23,11 +23,6 @@ const char* to_string(DtLimit l) {
 }
 
 namespace {
-const char* stage_name(uint32_t s) {
-  static const char* names[USPH_STAGE_COUNT] = {"setup", "neighbors", "begin", "density", "state",
-                                                "forces", "clusters", "solve", "integrate", "end"};
-  return s < USPH_STAGE_COUNT ? names[s] : "?";
-}
 const char* pass_kind_name(uint32_t k) {
   return k == USPH_PASS_PAIR ? "pair" : k == USPH_PASS_CLUSTER ? "cluster" : "particle";
 }
@@ -342,7 +337,7 @@ std::string Simulation::describe_plan() const {
       }
       if (st == USPH_STAGE_INTEGRATE) line = "host symplectic Euler" + std::string(line.empty() ? "" : ", ") + line;
     }
-    if (!line.empty()) os << "  stage " << stage_name(st) << ": " << line << "\n";
+    if (!line.empty()) os << "  stage " << stage_label(st) << ": " << line << "\n";
   }
   for (auto& c : calls_)
     if (!c->potentially_active) os << "  skipped (zero weight everywhere): " << c->desc->id << "\n";
