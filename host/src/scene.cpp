@@ -90,11 +90,17 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
 
 ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'shape'");
-  p.check_keys(n, {"box", "sphere", "hollow", "layers", "open_top"}, "'shape'");
+  p.check_keys(n, {"box", "sphere", "sheet", "hollow", "layers", "open_top"}, "'shape'");
   ShapeSpec sh;
   sh.pos = Parser::pos(n);
-  const bool box = bool(n["box"]), sphere = bool(n["sphere"]);
-  if (box == sphere) p.fail(n, "a shape needs exactly one of 'box' or 'sphere'");
+  const bool box = bool(n["box"]), sphere = bool(n["sphere"]), sheet = bool(n["sheet"]);
+  if (int(box) + int(sphere) + int(sheet) != 1) p.fail(n, "a shape needs exactly one of 'box', 'sphere' or 'sheet'");
+  if (sheet) {
+    parse_sheet(p, n["sheet"], dims, sh);
+    for (const char* key : {"hollow", "layers", "open_top"})
+      if (n[key]) p.fail(n[key], std::string("'") + key + "' is for boxes; a sheet is one particle thick");
+    return sh;
+  }
   if (box) {
     const YAML::Node b = n["box"];
     p.expect_map(b, "'box'");
@@ -396,6 +402,7 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
 }
 
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
+  if (sh.kind == ShapeSpec::Kind::sheet) return sample_sheet(sh, dims, d);
   std::vector<std::array<double, 3>> out;
   std::array<double, 3> lo{}, hi{};
   int64_t n[3] = {1, 1, 1};

@@ -35,8 +35,10 @@ struct SourcePos {
 };
 
 struct ShapeSpec {
-  enum class Kind { box, sphere } kind = Kind::box;
-  std::array<double, 3> min{}, max{}, center{};
+  enum class Kind { box, sphere, sheet } kind = Kind::box;
+  std::array<double, 3> min{}, max{}, center{};  // a sheet's min and max: its bounding box
+  std::array<double, 3> origin{}, u{}, v{};      // a sheet's corner and unit directions (v orthogonal to u; 0 in 2D)
+  std::array<double, 2> size{};                  // a sheet's extent along u and v, m
   double radius = 0.0;
   bool hollow = false;
   int layers = 2;
@@ -58,10 +60,14 @@ struct VelocitySpec {
   SourcePos pos;
 };
 
-// `pinned: true` (the whole set) or `pinned: {box: {min, max}}` (the set's particles inside the box, bounds included).
+// `pinned: true` (the whole set) or `pinned: {box: {min, max}}` (the set's particles inside the box, bounds included;
+// `box` may be a sequence of boxes: two corners of a sheet).
 struct PinSpec {
+  struct Box {
+    std::array<double, 3> min{}, max{};
+  };
   bool region = false;
-  std::array<double, 3> min{}, max{};
+  std::vector<Box> boxes;
   double until = std::numeric_limits<double>::infinity();  // s: the pins go free at this time
   SourcePos pos;
 };
@@ -189,5 +195,8 @@ std::vector<uint8_t> pin_flags(const SceneSpec& scene, const SetSpec& set,
 
 // Lattice sampling (exposed for tests): particle centres of a shape at spacing d.
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& shape, int dimensions, double spacing);
+// A sheet's points and their count (sheet_shape.cpp).
+std::vector<std::array<double, 3>> sample_sheet(const ShapeSpec& sheet, int dimensions, double spacing);
+double sheet_particle_bound(const ShapeSpec& sheet, int dimensions, double spacing);
 
 }  // namespace usph::host

@@ -142,6 +142,9 @@ struct Parser {
   }
 };
 
+// `shape: {sheet: ...}` into sh (sheet_shape.cpp).
+void parse_sheet(const Parser& p, const YAML::Node& sheet_node, int dims, ShapeSpec& sh);
+
 // `velocity` and `pinned` of a set (set_motion.cpp).
 void parse_set_motion(const Parser& p, const YAML::Node& set_node, SetSpec& set, int dims);
 

@@ -45,14 +45,17 @@ PinSpec parse_pin_region(const Parser& p, const YAML::Node& n, int dims) {
     if (!n["until"]) p.fail(n, "expected 'box' and/or 'until' in 'pinned'");
     return pin;
   }
-  p.expect_map(b, "'box'");
-  p.check_keys(b, {"min", "max"}, "'box' of 'pinned'");
   pin.region = true;
-  pin.min = p.vec(p.required(b, "min", "'box'"), "min", dims);
-  pin.max = p.vec(p.required(b, "max", "'box'"), "max", dims);
-  for (int a = 0; a < dims; ++a)
-    if (!(pin.max[size_t(a)] >= pin.min[size_t(a)]))
-      p.fail(b["max"], "pinned box 'max' must not be below 'min' (axis " + std::string(1, char('x' + a)) + ")");
+  if (b.IsSequence() && b.size() == 0) p.fail(b, "expected a box {min, max} or a sequence of them for 'box' of 'pinned', got an empty sequence");
+  for (const YAML::Node& one : b.IsSequence() ? std::vector<YAML::Node>(b.begin(), b.end()) : std::vector<YAML::Node>{b}) {
+    p.expect_map(one, "'box'");
+    p.check_keys(one, {"min", "max"}, "'box' of 'pinned'");
+    PinSpec::Box box{p.vec(p.required(one, "min", "'box'"), "min", dims), p.vec(p.required(one, "max", "'box'"), "max", dims)};
+    for (int a = 0; a < dims; ++a)
+      if (!(box.max[size_t(a)] >= box.min[size_t(a)]))
+        p.fail(one["max"], "pinned box 'max' must not be below 'min' (axis " + std::string(1, char('x' + a)) + ")");
+    pin.boxes.push_back(box);
+  }
   return pin;
 }
 
@@ -114,9 +117,13 @@ std::vector<uint8_t> pin_flags(const SceneSpec& scene, const SetSpec& set,
   if (!pin.region) return flags;
   size_t count = 0;
   for (size_t k = 0; k < points.size(); ++k) {
-    bool inside = true;
-    for (int a = 0; a < scene.dimensions; ++a)
-      inside = inside && points[k][size_t(a)] >= pin.min[size_t(a)] && points[k][size_t(a)] <= pin.max[size_t(a)];
+    bool inside = false;
+    for (const PinSpec::Box& box : pin.boxes) {
+      bool in_box = true;
+      for (int a = 0; a < scene.dimensions; ++a)
+        in_box = in_box && points[k][size_t(a)] >= box.min[size_t(a)] && points[k][size_t(a)] <= box.max[size_t(a)];
+      inside = inside || in_box;
+    }
     flags[k] = inside ? 1 : 0;
     count += inside ? 1 : 0;
   }

@@ -120,6 +120,11 @@ const std::vector<std::string> error_scenes = {
     "checkpoint_keep_zero",          // keep at least one
     "mesh_voxel_too_fine",           // a voxel far below the spacing: memory and time by 1/voxel^2
     "grid_extent_too_large",         // sets 100 km apart at a 2 mm support: more cells than the grid addresses
+    "sheet_zero_extent",             // a sheet of size 0 along v holds no cloth
+    "sheet_parallel_directions",     // u and v along one line span no rectangle
+    "sheet_v_in_2d",                 // a 2D scene's sheet is a line: no v
+    "sheet_zero_direction",          // u = [0, 0] is no direction
+    "pinned_box_sequence_empty",     // pinned: {box: []} pins nothing
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};
