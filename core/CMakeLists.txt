@@ -7,7 +7,9 @@ add_library(usph_core STATIC
   src/simulation_blend.cpp
   src/simulation_step.cpp
   src/simulation_checkpoint.cpp
-  src/simulation_pass_checks.cpp)
+  src/simulation_pass_checks.cpp
+  src/simulation_emit.cpp)
 add_library(usph::core ALIAS usph_core)
 target_include_directories(usph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(usph_core PUBLIC usph_sdk TBB::tbb)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(usph_core PUBLIC usph_sdk TBB::tbb PRIVATE Eigen3::Eigen)

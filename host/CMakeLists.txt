@@ -1,4 +1,4 @@
-add_library(usph_host STATIC src/plugin_loader.cpp src/scene.cpp src/output.cpp src/study.cpp src/release_delay.cpp src/particle_budget.cpp src/set_motion.cpp src/sheet_shape.cpp src/plate_period.cpp src/granular_runout.cpp src/set_overlap.cpp src/expression.cpp
+add_library(usph_host STATIC src/plugin_loader.cpp src/scene.cpp src/output.cpp src/study.cpp src/release_delay.cpp src/particle_budget.cpp src/set_motion.cpp src/sheet_shape.cpp src/emitter_spec.cpp src/plate_period.cpp src/granular_runout.cpp src/set_overlap.cpp src/expression.cpp
   src/output_spec.cpp src/mesh_output.cpp src/run_info.cpp src/elf_check.cpp src/checkpoint.cpp src/interrupt.cpp)
 target_include_directories(usph_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(usph_host PUBLIC usph_core yaml-cpp Boost::headers ${CMAKE_DL_LIBS})

@@ -91,3 +91,16 @@ struct Simulation::Producer {
 };
 
 }  // namespace usph::core
+
+namespace usph::core {
+
+// An emitter and what it has done so far (saved in checkpoints).
+struct Simulation::Emitter {
+  EmitterSpec spec;
+  double pending = 0.0;    // rate mode: particles due and not yet placed (capped at one per site)
+  double travelled = 0.0;  // layer mode: distance the last layer has moved since it was placed
+  uint64_t cursor = 0;     // next site to try (round robin)
+  int64_t emitted = 0;
+};
+
+}  // namespace usph::core

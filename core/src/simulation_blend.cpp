@@ -79,7 +79,7 @@ void Simulation::plan_blend() {
           c.per_particle |= !u.track->time_driven();
         }
         const bool can = u.track ? track_can_be_positive(*u.track) : u.weight > 0.0;
-        if (can && sets_[s].count > 0) c.set_potential[s] = 1, c.potentially_active = true;
+        if (can && sets_[s].populated()) c.set_potential[s] = 1, c.potentially_active = true;
       }
     for (int ii : c.instances) {
       const BehaviorInstance& inst = instances_[size_t(ii)];
@@ -131,13 +131,13 @@ void Simulation::blend_per_particle(Call& c) {
   c.active = any;
 }
 
-void Simulation::evaluate_blend(bool first) {
+void Simulation::evaluate_blend(bool first, int32_t grown_from) {
   const size_t S = sets_.size();
   const int32_t n = store_.size();
   const int32_t* set_of = store_.sets();
   for (size_t ci = 0; ci < calls_.size(); ++ci) {
     Call& c = *calls_[ci];
-    if (!first && !c.dynamic) continue;
+    if (!first && !c.dynamic && grown_from < 0) continue;
     const uint32_t P = c.desc->property_count;
     // Set-level blend at the current time (channel-driven tracks are evaluated per particle below).
     c.set_weight.assign(S, 0.0);
@@ -165,7 +165,7 @@ void Simulation::evaluate_blend(bool first) {
     int first_active = -1;
     c.active = false;
     for (size_t s = 0; s < S; ++s)
-      if (sets_[s].count > 0 && c.set_weight[s] > 0.0) {
+      if (sets_[s].populated() && c.set_weight[s] > 0.0) {
         c.active = true;
         if (first_active < 0) first_active = int(s);
       }
@@ -174,7 +174,7 @@ void Simulation::evaluate_blend(bool first) {
       bool weight_uniform = !c.dynamic;
       double w0 = -1.0;
       for (size_t s = 0; s < S; ++s) {
-        if (sets_[s].count == 0) continue;
+        if (!sets_[s].populated()) continue;
         if (w0 < 0.0) w0 = c.set_weight[s];
         if (c.set_weight[s] != w0) weight_uniform = false;
       }
@@ -193,7 +193,7 @@ void Simulation::evaluate_blend(bool first) {
         c.uniform_values[k] = S ? c.set_values[size_t(ref)][k] : std::array<double, 3>{0, 0, 0};
         bool uniform = !c.property_dynamic[k];
         for (size_t s = 0; s < S; ++s)
-          if (sets_[s].count > 0 && c.set_potential[s] && !same_values(c.set_values[s][k], c.uniform_values[k]))
+          if (sets_[s].populated() && c.set_potential[s] && !same_values(c.set_values[s][k], c.uniform_values[k]))
             uniform = false;
         // Per-particle blending needs every property per particle whose instances differ.
         if (c.per_particle && c.instances.size() > 1) {
@@ -232,7 +232,7 @@ void Simulation::evaluate_blend(bool first) {
       }
     }
   }
-  if (!first && !mass_follows_rest_density_ && !timeline_dynamic_) return;
+  if (!first && !mass_follows_rest_density_ && !timeline_dynamic_ && grown_from < 0) return;
   // Rest density per particle: weighted over behaviors that declare rest_density. Mass follows it at setup,
   // and every step when a rest density is keyframed (a fluid that becomes denser gains mass at fixed volume).
   const double volume = std::pow(settings_.spacing, settings_.dimensions);
@@ -252,7 +252,7 @@ void Simulation::evaluate_blend(bool first) {
       acc += w * v;
     }
     rho0[i] = wsum > 0.0 ? acc / wsum : std::nan("");
-    if (first || mass_follows_rest_density_)
+    if (first || mass_follows_rest_density_ || (grown_from >= 0 && i >= grown_from))
       m[i] = (std::isfinite(rho0[i]) ? rho0[i] : sets_[s].material_density) * volume;
   }
 }

@@ -18,6 +18,7 @@ const char* to_string(DtLimit l) {
     case DtLimit::force: return "force";
     case DtLimit::behavior: return "behavior max_dt";
     case DtLimit::retry: return "retry";
+    case DtLimit::emitter: return "emitter";
   }
   return "?";
 }
@@ -321,6 +322,18 @@ std::string Simulation::describe_plan() const {
   for (size_t s = 0; s < sets_.size(); ++s)
     os << "  set " << sets_[s].name << ": " << sets_[s].count << " particles" << (sets_[s].boundary ? ", boundary" : "")
        << "; behaviors: " << active_behaviors(int(s)) << "\n";
+  for (const Emitter& e : emitters_) {
+    const EmitterSpec& sp = e.spec;
+    os << "  emitter: into set " << sets_[size_t(sp.set)].name << ", from "
+       << (sp.source_set >= 0 ? "the surface of set " + sets_[size_t(sp.source_set)].name
+                              : std::to_string(sp.sites.size()) + " sites")
+       << ", ";
+    if (sp.rate > 0.0) os << sp.rate << " particles/s";
+    else os << "a layer every d / |v|";
+    os << ", from " << sp.start << " s";
+    if (std::isfinite(sp.end)) os << " to " << sp.end << " s";
+    os << "\n";
+  }
   for (uint32_t st = 0; st < USPH_STAGE_COUNT; ++st) {
     std::string line;
     if (st == USPH_STAGE_NEIGHBORS) {

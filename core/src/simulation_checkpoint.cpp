@@ -1,6 +1,7 @@
 // Simulation: the state between steps as bytes (save_state) and a run restarted from them (restore), for the
 // host's checkpoints. A restored run skips the setup stage: what setup computed lives in channels (saved here) or
 // in behavior instances (saved through ABI 1.3 save_state), so the next step sees exactly what it would have seen.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -10,7 +11,7 @@
 namespace usph::core {
 
 namespace {
-constexpr uint32_t core_state_version = 1;
+constexpr uint32_t core_state_version = 2;
 constexpr const char* core_state_tag = "usph core state";
 
 std::string plain(double v) {
@@ -48,6 +49,15 @@ std::string Simulation::save_state() const {
   for (const auto& [set, t] : pin_releases_) {
     w.put(int32_t(set));
     w.put(t);
+  }
+  // Emitters: what is due, where the round robin stands, what each has added.
+  w.put(emitted_until_);
+  w.put(uint64_t(emitters_.size()));
+  for (const Emitter& e : emitters_) {
+    w.put(e.pending);
+    w.put(e.travelled);
+    w.put(e.cursor);
+    w.put(e.emitted);
   }
   w.put(uint64_t(store_.channel_count()));
   for (ChannelId k = 0; k < store_.channel_count(); ++k) {
@@ -110,21 +120,32 @@ void Simulation::restore(std::string_view bytes) {
     if (spacing != settings_.spacing) differs("its particle_spacing is " + plain(spacing) + " m, the scene's " + plain(settings_.spacing) + " m");
     if (factor != settings_.support_factor) differs("its support_factor is " + plain(factor) + ", the scene's " + plain(settings_.support_factor));
     const int32_t n = r.get<int32_t>("the particle count");
-    if (n != store_.size()) differs("it holds " + std::to_string(n) + " particles, the scene " + std::to_string(store_.size()));
+    const bool any_grows = std::any_of(sets_.begin(), sets_.end(), [](const ParticleSet& s) { return s.grows; });
+    if (n != store_.size() && !any_grows) differs("it holds " + std::to_string(n) + " particles, the scene " + std::to_string(store_.size()));
     if (const uint64_t S = r.get<uint64_t>("the set count"); S != sets_.size())
       differs("it has " + std::to_string(S) + " sets, the scene " + std::to_string(sets_.size()));
+    // A set an emitter fills may hold more than the scene starts it with; every other holds exactly that.
+    int64_t total = 0;
     for (ParticleSet& s : sets_) {
       const std::string name = r.get_string("a set name");
       const int32_t count = r.get<int32_t>("a set's count");
       if (name != s.name) differs("it has set '" + name + "' where the scene has '" + s.name + "'");
-      if (count != s.count) differs("its set '" + name + "' holds " + std::to_string(count) + " particles, the scene's " + std::to_string(s.count));
+      if (count != s.count && !(s.grows && count > s.count))
+        differs("its set '" + name + "' holds " + std::to_string(count) + " particles, the scene's " + std::to_string(s.count));
+      s.count = count;
+      total += count;
     }
+    if (total != n) differs("it holds " + std::to_string(n) + " particles, its sets " + std::to_string(total));
+    // Every particle's position alone takes 24 bytes: a count the bytes cannot hold is damage, not a reason to allocate.
+    if (n > store_.size() && uint64_t(n - store_.size()) > bytes.size() / 24)
+      differs("it claims " + std::to_string(n) + " particles, more than its " + std::to_string(bytes.size()) + " bytes hold");
+    if (n > store_.size()) store_.append(n - store_.size());
     time_ = r.get<double>("the time");
     steps_ = r.get<int64_t>("the step count");
     rejected_ = r.get<int64_t>("the rejected steps");
     last_dt_ = r.get<double>("the last dt");
     const uint32_t limit = r.get<uint32_t>("the last dt limit");
-    if (limit > uint32_t(DtLimit::retry)) differs("its dt limit code " + std::to_string(limit) + " is unknown");
+    if (limit > uint32_t(DtLimit::emitter)) differs("its dt limit code " + std::to_string(limit) + " is unknown");
     last_limit_ = DtLimit(limit);
     next_global_id_ = r.get<int64_t>("the next global id");
     stepping_seconds_ = r.get<double>("the stepping time");
@@ -137,6 +158,15 @@ void Simulation::restore(std::string_view bytes) {
       set = r.get<int32_t>("a pin release");
       t = r.get<double>("a pin release");
       if (set < 0 || size_t(set) >= sets_.size()) differs("a pin release names set " + std::to_string(set));
+    }
+    emitted_until_ = r.get<double>("the emission time");
+    if (const uint64_t E = r.get<uint64_t>("the emitter count"); E != emitters_.size())
+      differs("it has " + std::to_string(E) + " emitters, the scene " + std::to_string(emitters_.size()));
+    for (Emitter& e : emitters_) {
+      e.pending = r.get<double>("an emitter's due count");
+      e.travelled = r.get<double>("an emitter's layer distance");
+      e.cursor = r.get<uint64_t>("an emitter's cursor");
+      e.emitted = r.get<int64_t>("an emitter's count");
     }
     if (const uint64_t C = r.get<uint64_t>("the channel count"); C != uint64_t(store_.channel_count()))
       differs("it has " + std::to_string(C) + " channels, this run " + std::to_string(store_.channel_count()));

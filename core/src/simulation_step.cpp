@@ -363,6 +363,14 @@ double Simulation::choose_dt(double cap, DtLimit& why, int32_t& culprit) {
     const double f = settings_.cfl * std::sqrt(h / std::sqrt(peak.a2));
     if (f < dt) dt = f, why = DtLimit::force, culprit = peak.ai;
   }
+  // An emitter places its particles at the start of a step: at most half a spacing of flow per step, so that a
+  // scene that starts empty does not take one long step and then place many layers at once.
+  for (const Emitter& e : emitters_) {
+    const auto& u = e.spec.velocity;
+    const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (speed > 0.0 && time_ < e.spec.end && 0.5 * settings_.spacing / speed < dt)
+      dt = 0.5 * settings_.spacing / speed, why = DtLimit::emitter, culprit = -1;
+  }
   for (auto& cp : calls_) {
     Call& c = *cp;
     if (!c.active || !c.desc->max_dt) continue;
@@ -509,6 +517,8 @@ void Simulation::release_due_pins() {
 
 void Simulation::step(double limit) {
   const auto t0 = clock_type::now();
+  // Between steps: the store grows here only (emitters), before the sort puts new particles in place.
+  if (!emitters_.empty()) emit_due();
   if (!pin_releases_.empty()) release_due_pins();
   if (needs_neighbors_) {
     sort_and_build(false);

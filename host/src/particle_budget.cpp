@@ -61,7 +61,7 @@ std::string particle_budget(const SceneSpec& scene) {
   std::string out;
   double total = 0.0;
   for (const auto& set : scene.sets) {
-    const double n = shape_particle_bound(set.shape, scene.dimensions, scene.spacing);
+    const double n = set_particle_bound(scene, set);
     total += n;
     out += (out.empty() ? "" : ", ") + set.name + " " + number_text(n, "%.0f");
   }
@@ -74,7 +74,7 @@ void check_particle_budget(const SceneSpec& scene) {
   double total = 0.0;
   size_t largest = 0;
   for (size_t k = 0; k < scene.sets.size(); ++k) {
-    counts.push_back(shape_particle_bound(scene.sets[k].shape, scene.dimensions, scene.spacing));
+    counts.push_back(set_particle_bound(scene, scene.sets[k]));
     total += counts.back();
     if (counts.back() > counts[largest]) largest = k;
   }
@@ -110,13 +110,16 @@ void check_grid_extent(const SceneSpec& scene) {
     if (scene.period_length[size_t(a)] > 0.0) continue;
     double lo = 0, hi = 0;
     size_t low_set = 0, high_set = 0;
+    bool first = true;
     for (size_t k = 0; k < scene.sets.size(); ++k) {
       const ShapeSpec& sh = scene.sets[k].shape;
+      if (!scene.sets[k].has_shape) continue;
       const double pad = sh.kind == ShapeSpec::Kind::box && sh.hollow ? sh.layers * scene.spacing : 0.0;
       const double l = sh.kind == ShapeSpec::Kind::sphere ? sh.center[size_t(a)] - sh.radius : sh.min[size_t(a)] - pad;
       const double h = sh.kind == ShapeSpec::Kind::sphere ? sh.center[size_t(a)] + sh.radius : sh.max[size_t(a)] + pad;
-      if (k == 0 || l < lo) lo = l, low_set = k;
-      if (k == 0 || h > hi) hi = h, high_set = k;
+      if (first || l < lo) lo = l, low_set = k;
+      if (first || h > hi) hi = h, high_set = k;
+      first = false;
     }
     if ((hi - lo) / support + 2.0 <= limit) continue;
     const SetSpec& far = scene.sets[high_set];

@@ -88,6 +88,8 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
   }
 }
 
+}  // namespace
+
 ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'shape'");
   p.check_keys(n, {"box", "sphere", "sheet", "hollow", "layers", "open_top"}, "'shape'");
@@ -126,6 +128,8 @@ ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   return sh;
 }
 
+namespace {
+
 void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
   p.expect_map(sets, "'sets'");
   for (auto it = sets.begin(); it != sets.end(); ++it) {
@@ -134,9 +138,12 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
     set.pos = Parser::pos(it->first);
     const YAML::Node n = it->second;
     p.expect_map(n, "set '" + set.name + "'");
-    p.check_keys(n, {"shape", "boundary", "behaviors", "velocity", "pinned", "density", "interacts_with"},
+    p.check_keys(n, {"shape", "emit", "boundary", "behaviors", "velocity", "pinned", "density", "interacts_with"},
                  "set '" + set.name + "'");
-    set.shape = parse_shape(p, p.required(n, "shape", "set '" + set.name + "'"), scene.dimensions);
+    if (n["emit"]) set.emit = parse_emit(p, n["emit"], scene.dimensions);
+    if (n["shape"] || !set.emit) set.shape = parse_shape(p, p.required(n, "shape", "set '" + set.name + "' (or 'emit')"), scene.dimensions);
+    else set.has_shape = false, set.shape.pos = set.emit->pos;
+    if (!set.has_shape && n["pinned"]) p.fail(n["pinned"], "set '" + set.name + "' has no shape to pin: its particles come from its emitter");
     if (n["boundary"]) set.boundary = p.boolean(n["boundary"], "boundary");
     if (n["density"]) set.density = p.number_in(n["density"], "density", 0.0, 1e6, true, "a density in kg/m^3 > 0");
     parse_set_motion(p, n, set, scene.dimensions);
@@ -180,6 +187,7 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
     scene.sets.push_back(std::move(set));
   }
   if (scene.sets.empty()) p.fail(sets, "the scene defines no particle sets");
+  check_emitters(p, sets, scene);
 }
 
 }  // namespace
@@ -494,6 +502,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
     for (const auto& u : ss.behaviors)
       for (size_t b = 0; b < scene.behaviors.size(); ++b)
         if (scene.behaviors[b].name == u.name) sim->use(set_index[k], instance_of[b], u.weight, u.track);
+    if (!ss.has_shape) continue;
     const auto sampled = sample_shape(ss.shape, scene.dimensions, scene.spacing);
     const std::string at = scene.file.string() + ":" + std::to_string(ss.shape.pos.line) + ":" +
                            std::to_string(ss.shape.pos.column) + ": error: ";
@@ -508,6 +517,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
     sim->add_particles(set_index[k], points, initial_velocities(scene, ss, points), pin_flags(scene, ss, points));
     if (ss.pinned && std::isfinite(ss.pinned->until)) sim->release_pins_at(set_index[k], ss.pinned->until);
   }
+  add_emitters(scene, *sim, set_index);
   for (size_t k = 0; k < scene.sets.size(); ++k) {
     const auto& w = scene.sets[k].interacts_with;
     if (!w) continue;

@@ -72,9 +72,24 @@ struct PinSpec {
   SourcePos pos;
 };
 
+// `emit: {from: SHAPE | SET, velocity, rate, start, end}`: particles added to the set while the run goes
+// (emitter_spec.cpp; core::EmitterSpec says how).
+struct EmitSpec {
+  std::optional<ShapeSpec> shape;  // the nozzle, sampled at the spacing
+  std::string from_set;            // or: the surface of this set's particles
+  SourcePos from_pos;
+  std::array<double, 3> velocity{};
+  double rate = 0.0;  // particles/s; 0: layers at |velocity| / d
+  double start = 0.0;
+  double end = std::numeric_limits<double>::infinity();
+  SourcePos pos;
+};
+
 struct SetSpec {
   std::string name;
   ShapeSpec shape;
+  bool has_shape = true;  // false: an emitter's set that starts empty
+  std::optional<EmitSpec> emit;
   bool boundary = false;
   double density = 1000.0;
   VelocitySpec velocity;
@@ -173,6 +188,8 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene);
 // Particles a shape would hold at spacing d, computed without sampling it (an upper bound for hollow boxes with an
 // open top and for spheres); a double, since a typo in the spacing can ask for 10^40.
 double shape_particle_bound(const ShapeSpec& shape, int dimensions, double spacing);
+// The most particles a set can hold by the scene's end: its shape's, plus what its emitter can add.
+double set_particle_bound(const SceneSpec& scene, const SetSpec& set);
 // "set count, set count; memory about X": what check_particle_budget weighs, for `usph check`.
 std::string particle_budget(const SceneSpec& scene);
 // Throws SceneError (at the largest set's shape) when the scene needs more particles than max_particles, than int32

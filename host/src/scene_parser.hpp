@@ -142,8 +142,17 @@ struct Parser {
   }
 };
 
+// A `shape` mapping: box, sphere or sheet (scene.cpp).
+ShapeSpec parse_shape(const Parser& p, const YAML::Node& shape_node, int dims);
+
 // `shape: {sheet: ...}` into sh (sheet_shape.cpp).
 void parse_sheet(const Parser& p, const YAML::Node& sheet_node, int dims, ShapeSpec& sh);
+
+// `emit` of a set (emitter_spec.cpp); names are checked by check_emitters once every set is parsed.
+EmitSpec parse_emit(const Parser& p, const YAML::Node& emit_node, int dims);
+void check_emitters(const Parser& p, const YAML::Node& sets_node, const SceneSpec& scene);
+// Hands each set's emitter to the simulation (after its sets are added; set_index: the simulation's index of each).
+void add_emitters(const SceneSpec& scene, core::Simulation& sim, const std::vector<int>& set_index);
 
 // `velocity` and `pinned` of a set (set_motion.cpp).
 void parse_set_motion(const Parser& p, const YAML::Node& set_node, SetSpec& set, int dims);

@@ -101,6 +101,7 @@ usph_behavior_desc make_fluid() {
   d.summary = &summary;
   d.save_state = &usph::sdk::save_state<Instance>;
   d.load_state = &usph::sdk::load_state<Instance>;
+  d.particles_added = &usph::sdk::kernel<&fluid_particles_added>;
   return d;
 }
 

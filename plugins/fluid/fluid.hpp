@@ -158,6 +158,8 @@ void apply_xsph(const usph_pass_context& c);
 // hydrostatic_start.cpp: setup of the initial compression.
 void derive_sound_speed(const usph_pass_context& c);
 void hydrostatic_start(const usph_pass_context& c);
+// ABI 1.4: volumes and the derived speed of sound for emitted particles.
+void fluid_particles_added(const usph_pass_context& c);
 // dfsph.cpp: the divergence-free and constant-density solves and their passes.
 void dfsph_factor(const usph_pass_context& c);
 void dfsph_divergence_source(const usph_pass_context& c);

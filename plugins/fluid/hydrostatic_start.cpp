@@ -93,3 +93,40 @@ void hydrostatic_start(const usph_pass_context& c) {
 }
 
 }  // namespace usph_fluid
+
+namespace usph_fluid {
+
+// ABI 1.4: emitted particles get the volume the setup pass gives a fluid particle, and a derived speed of sound
+// that covers their fall: c >= 10 sqrt(2 g H + v^2), H from the highest fluid particle to the lowest particle of
+// the scene (a floor), v the fastest new particle (an emitter into an empty set has no height at setup). Raising c
+// mid-run raises the pressure of fluid compressed under the old one: a small jolt, once.
+void fluid_particles_added(const usph_pass_context& c) {
+  double* v = usph::sdk::data(c, volume);
+  double top = -std::numeric_limits<double>::max(), bottom = std::numeric_limits<double>::max(), vmax2 = 0.0;
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    const double rho0 = std::isfinite(c.rest_density[i]) ? c.rest_density[i] : 0.0;
+    const double lattice = c.dimensions == 3 ? c.spacing * c.spacing * c.spacing : c.spacing * c.spacing;
+    v[i] = rho0 > 0.0 ? c.mass[i] / rho0 : lattice;
+    double v2 = 0.0;
+    for (uint32_t a = 0; a < c.dimensions; ++a) v2 += c.velocity[a][i] * c.velocity[a][i];
+    if (usph::sdk::weight(c, i) > 0.0) vmax2 = std::max(vmax2, v2);
+  }
+  for (int32_t i = 0; i < c.particle_count; ++i) {
+    bottom = std::min(bottom, c.position[1][i]);
+    if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) top = std::max(top, c.position[1][i]);
+  }
+  Instance& in = instance(c);
+  if (in.dfsph || !(top >= bottom)) return;
+  const double g = usph::sdk::get(c, reference_gravity, 0);
+  const double needed = 10.0 * std::sqrt(2.0 * g * (top - bottom + c.spacing) + vmax2);
+  // Only a rise of more than 5 %: each emission raises the fluid's top a little, and every change of c is a jump
+  // in the pressure of the fluid already there.
+  if (needed <= 1.05 * in.derived_c) return;
+  in.derived_c = needed;
+  const std::string msg = "speed_of_sound derived anew for emitted fluid: c = " + std::to_string(needed) +
+                          " m/s = 10 sqrt(2 g H + v^2), H = " + std::to_string(top - bottom + c.spacing) +
+                          " m from the highest fluid particle to the lowest particle, v = " + std::to_string(std::sqrt(vmax2)) + " m/s";
+  usph::sdk::report(c, USPH_LOG_INFO, msg.c_str());
+}
+
+}  // namespace usph_fluid

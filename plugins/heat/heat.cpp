@@ -38,6 +38,8 @@ constexpr usph_behavior_desc make_heat() {
       "no convection to air and no latent heat.",
       properties, channels, passes);
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
+  // ABI 1.4: emitted particles start at the instance's initial (or fixed) temperature, as setup gives the others.
+  d.particles_added = &usph::sdk::kernel<&initial_state>;
   return d;
 }
 

@@ -135,7 +135,8 @@ TEST(Checkpoint, SigintWritesACheckpointSaysHowToResumeAndExits130) {
   const std::string log = read_file(dir.path() / "log.txt");
   EXPECT_TRUE(std::regex_search(log, std::regex(R"(usph: interrupted by SIGINT at t = [0-9.e-]+ s \(frame \d of 8 written\); state saved to .*/checkpoint_\d{10}\.usph)"))) << log;
   EXPECT_NE(log.find("usph: resume with: usph run " + scene.string() + " --resume " + out.string()), std::string::npos) << log;
-  EXPECT_NE(log.find("usph: interrupted: 908 particles"), std::string::npos) << log;
+  // 908 at the start, and the jet's emitter adds 4 every 0.02 s from 0.05 s on.
+  EXPECT_TRUE(std::regex_search(log, std::regex(R"(usph: interrupted: 9\d\d particles, \d+ steps)"))) << log;
   const auto r = test_support::run_command(std::string(USPH_EXE) + " run " + quoted(scene) + " --resume " + quoted(out) + " --quiet --threads 2");
   ASSERT_EQ(r.status, 0) << r.output;
   expect_same_as_reference(out);

@@ -125,6 +125,12 @@ const std::vector<std::string> error_scenes = {
     "sheet_v_in_2d",                 // a 2D scene's sheet is a line: no v
     "sheet_zero_direction",          // u = [0, 0] is no direction
     "pinned_box_sequence_empty",     // pinned: {box: []} pins nothing
+    "emit_without_from",             // an emitter needs its sites
+    "emit_layers_without_velocity",  // layers every d / |v| need a v
+    "emit_from_unknown_set",         // a source set the scene does not define, with a did-you-mean
+    "emit_from_itself",              // a set emitting from its own particles would run away
+    "emit_into_rigid_set",           // a body is fixed at setup
+    "emit_end_before_start",         // an emitter that ends before it starts
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

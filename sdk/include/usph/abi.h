@@ -17,7 +17,8 @@
  * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d and usph_behavior_desc.summary, names
  * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE; 1.2 appends
  * usph_pass_context.pinned and period_origin; 1.3 appends usph_behavior_desc.save_state and load_state (instance
- * state for checkpoints). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
+ * state for checkpoints); 1.4 appends usph_behavior_desc.particles_added (a store that grows: emitters). A 1.0 plugin
+ * loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -63,7 +64,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 3
+#define USPH_ABI_MINOR 4
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -347,6 +348,15 @@ typedef struct usph_behavior_desc {
    * restarts from create() on resume, and the host warns (usph::sdk::save_state / load_state, state.hpp). */
   usph_status (*save_state)(void* instance, void* buf, uint64_t capacity, uint64_t* size);
   usph_status (*load_state)(void* instance, const void* buf, uint64_t size);
+
+  /* 1.4, optional: the host appended particles [ctx->begin, ctx->end) to the store between steps (an emitter), at
+   * the end of the arrays, before the next step sorts them in. Their position, velocity, mass, set and this
+   * behavior's weight and properties are set; every channel holds its default (ragged ones no elements). Set up
+   * what the setup stage would have given them (a volume, an initial temperature). Called serially, once per
+   * emission, for every behavior active somewhere; no neighbor lists (neighbor_offsets is NULL), cluster arrays
+   * as of the last step; write only the new particles. A behavior without it sees the new particles with channel
+   * defaults. Particle counts change only here, between steps. */
+  usph_status (*particles_added)(const usph_pass_context* ctx);
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {

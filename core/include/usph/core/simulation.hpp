@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -81,6 +82,21 @@ struct ParticleSet {
   };
   std::vector<Use> uses;
   int32_t count = 0;
+  bool grows = false;  // an emitter adds particles to it: it counts as populated before it has any
+  bool populated() const { return count > 0 || grows; }
+};
+
+// An emitter (simulation_emit.cpp): new particles of `set` between steps, at the spacing, never closer than
+// 0.9 d to any particle, with a given velocity.
+struct EmitterSpec {
+  int set = -1;                               // receives the particles
+  std::vector<std::array<double, 3>> sites;   // nozzle points (a shape sampled at the spacing), or:
+  int source_set = -1;                        // the surface of this set's particles: sites at x_j +- d n_j (n_j
+                                              // the normal of its neighbors in the set), velocity v_j + velocity
+  std::array<double, 3> velocity{};           // m/s of every new particle
+  double rate = 0.0;                          // particles/s; 0: a layer at every site each d / |velocity| s
+  double start = 0.0;                         // s
+  double end = std::numeric_limits<double>::infinity();
 };
 
 struct BehaviorInstance {
@@ -91,7 +107,7 @@ struct BehaviorInstance {
 };
 
 // Why the last step took the dt it did.
-enum class DtLimit { scene_max, frame, cfl, force, behavior, retry };
+enum class DtLimit { scene_max, frame, cfl, force, behavior, retry, emitter };
 const char* to_string(DtLimit l);
 
 class Simulation {
@@ -118,6 +134,8 @@ class Simulation {
                      const std::vector<std::array<double, 3>>& velocities, const std::vector<uint8_t>& pinned);
   // Whether set a's particles see set b's as neighbors (default: every pair).
   void set_interaction(int a, int b, bool allow);
+  // Adds an emitter (its set is marked as growing). Before setup.
+  void add_emitter(EmitterSpec emitter);
   // The pinned particles of `set` go free at the first step that starts at or after `time` (s).
   void release_pins_at(int set, double time) { pin_releases_.emplace_back(set, time); }
   // Receives plugin reports and warnings (level = USPH_LOG_*). Called from worker threads, serialised.
@@ -156,6 +174,8 @@ class Simulation {
   std::string unsaved_instances() const;
 
   // ---- inspection ----
+  // Particles emitter k has added so far.
+  int64_t emitted(size_t k) const;
   double time() const { return time_; }
   int64_t steps() const { return steps_; }
   int64_t rejected_steps() const { return rejected_; }
@@ -196,7 +216,9 @@ class Simulation {
   void plan_neighbors();
   void create_instances();
   void plan_blend();
-  void evaluate_blend(bool first);
+  // first: the storage decisions too; grown_from >= 0: particles from there on are new (an emission), so every
+  // per-particle blend is refreshed and they get their mass.
+  void evaluate_blend(bool first, int32_t grown_from = -1);
   double use_weight(const ParticleSet::Use& u, int32_t particle) const;
   double instance_value(const BehaviorInstance& inst, uint32_t k, int comp, int32_t particle) const;
   void blend_per_particle(Call& c);
@@ -234,6 +256,11 @@ class Simulation {
   double last_dt_ = 0.0;
   std::vector<std::pair<int, double>> pin_releases_;  // (set, time), released ones removed
   void release_due_pins();
+  struct Emitter;
+  std::vector<Emitter> emitters_;
+  double emitted_until_ = 0.0;  // time up to which emission is accounted for
+  void emit_due();
+  void append_emitted(int set, const std::vector<std::array<double, 3>>& x, const std::vector<std::array<double, 3>>& v);
   DtLimit last_limit_ = DtLimit::scene_max;
   double stepping_seconds_ = 0.0;
   double neighbor_seconds_ = 0.0;
