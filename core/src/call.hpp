@@ -54,6 +54,10 @@ struct Simulation::Call {
   std::vector<ChannelId> channel_ids;
   std::vector<usph_channel_view> channel_views;
   std::vector<int32_t> cluster_offsets, cluster_members, cluster_set;
+  // ABI 1.4 wide list (wide_support_factor > 0): the behavior's sets against every other non-boundary set.
+  double wide_support = 0.0;
+  InteractionMask wide_mask;
+  std::vector<int32_t> wide_offsets, wide_neighbors;
   std::vector<HostContext> contexts;  // one per pass, then one for hooks and max_dt
   usph_pass_context ctx{};            // refreshed after every permutation
 };

@@ -298,7 +298,7 @@ void NeighborGrid::find_cells() {
   }
 }
 
-int NeighborGrid::gather_ranges(size_t cell, CellRange* out) const {
+int NeighborGrid::gather_ranges(size_t cell, CellRange* out, int reach) const {
   const int dims = settings_.dimensions;
   uint64_t c[3] = {0, 0, 0};
   if (dims == 3)
@@ -306,10 +306,10 @@ int NeighborGrid::gather_ranges(size_t cell, CellRange* out) const {
   else
     morton_decode2(cell_keys_[cell], c[0], c[1]);
   int count = 0;
-  const int zlo = dims == 3 ? -1 : 0, zhi = dims == 3 ? 1 : 0;
+  const int zlo = dims == 3 ? -reach : 0, zhi = dims == 3 ? reach : 0;
   for (int dz = zlo; dz <= zhi; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
         const int d[3] = {dx, dy, dz};
         uint64_t t[3] = {0, 0, 0};
         double shift[3] = {0.0, 0.0, 0.0};
@@ -382,7 +382,7 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !any_row; ++i) any_row = mask.row_active(set_index[i]);
     if (!any_row) return;
     CellRange ranges[27];
-    const int nr = gather_ranges(ci, ranges);
+    const int nr = gather_ranges(ci, ranges, 1);
     int32_t total = 0;
     for (int r = 0; r < nr; ++r) total += ranges[r].end - ranges[r].begin;
     cand.reserve(size_t(total));
@@ -458,6 +458,64 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
       const int32_t first = cell_start_[b * block];
       std::copy(block_buffers_[b].begin(), block_buffers_[b].end(), neighbors_.begin() + offsets_[size_t(first)]);
     }
+  });
+}
+
+void NeighborGrid::build_wide(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n,
+                              double radius, std::vector<int32_t>& offsets, std::vector<int32_t>& neighbors) {
+  const int dims = settings_.dimensions;
+  double cell = cell_[0];
+  for (int a = 1; a < dims; ++a) cell = std::min(cell, cell_[size_t(a)]);
+  const int reach = int(std::ceil(radius / cell - 1e-12));
+  for (int a = 0; a < dims; ++a)
+    if (periodic_cells_[size_t(a)] > 0 && periodic_cells_[size_t(a)] < 2 * reach + 1)
+      throw std::runtime_error("a wide neighbor list of radius " + std::to_string(radius) + " m needs a periodic axis of at least " +
+                               std::to_string(2 * reach + 1) + " cells, axis " + std::string(1, char('x' + a)) + " has " +
+                               std::to_string(periodic_cells_[size_t(a)]));
+  const double r2 = radius * radius;
+  const size_t cells = cell_keys_.size();
+  if (wide_buffers_.size() < cells) wide_buffers_.resize(cells);
+  std::vector<int32_t> counts(size_t(n) + 1, 0);
+  const size_t span = size_t(2 * reach + 1);
+  const size_t max_ranges = span * span * (dims == 3 ? span : 1);
+  tbb::enumerable_thread_specific<std::vector<CellRange>> range_buffers;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cells, 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<CellRange>& ranges = range_buffers.local();
+    ranges.resize(max_ranges);
+    for (size_t ci = r.begin(); ci < r.end(); ++ci) {
+      std::vector<int32_t>& buf = wide_buffers_[ci];
+      buf.clear();
+      bool any_row = false;
+      for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !any_row; ++i) any_row = mask.row_active(set_index[i]);
+      if (!any_row) continue;
+      const int nr = gather_ranges(ci, ranges.data(), reach);
+      for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
+        const int32_t si = set_index[i];
+        if (!mask.row_active(si)) continue;
+        const size_t before = buf.size();
+        for (int k = 0; k < nr; ++k)
+          for (int32_t j = ranges[size_t(k)].begin; j < ranges[size_t(k)].end; ++j) {
+            if (j == i || !mask.allowed(si, set_index[j])) continue;
+            const double dx = x[0][j] + ranges[size_t(k)].shift[0] - x[0][i], dy = x[1][j] + ranges[size_t(k)].shift[1] - x[1][i],
+                         dz = x[2][j] + ranges[size_t(k)].shift[2] - x[2][i];
+            if (dx * dx + dy * dy + dz * dz < r2) buf.push_back(j);
+          }
+        // Ranges come in cell order, not particle order: sort each list for an order that does not depend on them.
+        std::sort(buf.begin() + std::ptrdiff_t(before), buf.end());
+        counts[size_t(i) + 1] = int32_t(buf.size() - before);
+      }
+    }
+  });
+  offsets.assign(size_t(n) + 1, 0);
+  for (int32_t i = 0; i < n; ++i) {
+    const int64_t next = int64_t(offsets[size_t(i)]) + counts[size_t(i) + 1];
+    if (next > std::numeric_limits<int32_t>::max()) throw std::runtime_error("more than 2^31 wide neighbor pairs");
+    offsets[size_t(i) + 1] = int32_t(next);
+  }
+  neighbors.resize(size_t(offsets[size_t(n)]));
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cells, 64), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t ci = r.begin(); ci < r.end(); ++ci)
+      std::copy(wide_buffers_[ci].begin(), wide_buffers_[ci].end(), neighbors.begin() + offsets[size_t(cell_start_[ci])]);
   });
 }
 

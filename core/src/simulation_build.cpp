@@ -243,6 +243,7 @@ void Simulation::plan_neighbors() {
     any_setup_lists |= cp->potentially_active && cp->setup_lists;
   }
   needs_neighbors_ = needs_neighbors_ && any_pair;
+  plan_wide_lists();
   if (any_pair || any_setup_lists) {
     GridSettings gs;
     gs.dimensions = settings_.dimensions;
@@ -253,6 +254,33 @@ void Simulation::plan_neighbors() {
       grid_ = std::make_unique<NeighborGrid>(gs);
     } catch (const std::invalid_argument& e) {
       throw SetupError(e.what());
+    }
+  }
+}
+
+// Wide lists (ABI 1.4): pairs of a particle of a set that can carry the behavior and one of a set that cannot,
+// neither a boundary, whatever interacts_with says (control particles are kept out of the fluid's own lists by it).
+void Simulation::plan_wide_lists() {
+  const int S = int(sets_.size());
+  for (auto& cp : calls_) {
+    Call& c = *cp;
+    c.wide_support = 0.0;
+    if (!c.potentially_active || !(c.desc->wide_support_factor > 0.0)) continue;
+    c.wide_support = c.desc->wide_support_factor * support();
+    c.wide_mask = InteractionMask(S);
+    for (int a = 0; a < S; ++a)
+      for (int b = 0; b < S; ++b)
+        c.wide_mask.set(a, b, c.set_potential[size_t(a)] != c.set_potential[size_t(b)] && !sets_[size_t(a)].boundary &&
+                                  !sets_[size_t(b)].boundary);
+    needs_neighbors_ = true;
+    const int reach = int(std::ceil(c.desc->wide_support_factor - 1e-12));
+    for (int a = 0; a < settings_.dimensions; ++a) {
+      const double L = settings_.period_length[size_t(a)];
+      if (L > 0.0 && L < double(2 * reach + 1) * support())
+        throw SetupError(std::string("behavior '") + c.desc->id + "' gathers over " + std::to_string(c.wide_support) +
+                         " m (its wide list), which needs a periodic axis of at least " +
+                         std::to_string(double(2 * reach + 1) * support()) + " m; axis " + std::string(1, char('x' + a)) +
+                         " is " + std::to_string(L) + " m");
     }
   }
 }

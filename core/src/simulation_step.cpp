@@ -98,6 +98,12 @@ void Simulation::refresh_views() {
       x.neighbor_offsets = grid_->offsets().data();
       x.neighbors = grid_->neighbors().data();
     }
+    x.wide_support = c.wide_support;
+    // Only lists built for the store as it is (an emission since makes them stale until the next build).
+    if (c.wide_support > 0.0 && c.wide_offsets.size() == size_t(n) + 1) {
+      x.wide_neighbor_offsets = c.wide_offsets.data();
+      x.wide_neighbors = c.wide_neighbors.data();
+    }
     x.cluster_offsets = c.cluster_offsets.data();
     x.cluster_members = c.cluster_members.data();
     x.cluster_set = c.cluster_set.data();
@@ -170,6 +176,10 @@ void Simulation::sort_and_build(bool setup) {
   store_.permute(permutation_);
   const double* xs[3] = {store_.x(0), store_.x(1), store_.x(2)};
   grid_->build(xs, store_.sets(), setup ? setup_mask_ : mask_, n);
+  if (!setup)
+    for (auto& cp : calls_)
+      if (cp->wide_support > 0.0)
+        grid_->build_wide(xs, store_.sets(), cp->wide_mask, n, cp->wide_support, cp->wide_offsets, cp->wide_neighbors);
   neighbor_seconds_ += seconds_since(t0);
 }
 

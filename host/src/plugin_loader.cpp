@@ -312,6 +312,11 @@ LoadResult PluginLoader::validate_and_register(Library& lib, const usph_library_
     if (!is_identifier(d.id)) return invalid("id must be a C identifier such as 'fluid'");
     if (!d.version || !*d.version) return invalid("no version");
     if (!d.doc || !*d.doc) return invalid("no doc string (name the paper and equations it implements)");
+    if (!(d.wide_support_factor == 0.0 || (d.wide_support_factor > 1.0 && d.wide_support_factor <= 4.0))) {
+      std::ostringstream os;
+      os << "wide_support_factor " << d.wide_support_factor << " is neither 0 (no wide list) nor in (1, 4]";
+      return invalid(os.str());
+    }
     std::string error;
     LoadStatus st = LoadStatus::ok;
     if (!copy_table(d.properties, d.property_count, lb->properties, "property", error, st) ||

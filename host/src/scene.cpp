@@ -138,13 +138,14 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
     set.pos = Parser::pos(it->first);
     const YAML::Node n = it->second;
     p.expect_map(n, "set '" + set.name + "'");
-    p.check_keys(n, {"shape", "emit", "boundary", "behaviors", "velocity", "pinned", "density", "interacts_with"},
+    p.check_keys(n, {"shape", "emit", "boundary", "behaviors", "velocity", "pinned", "density", "interacts_with", "overlaps"},
                  "set '" + set.name + "'");
     if (n["emit"]) set.emit = parse_emit(p, n["emit"], scene.dimensions);
     if (n["shape"] || !set.emit) set.shape = parse_shape(p, p.required(n, "shape", "set '" + set.name + "' (or 'emit')"), scene.dimensions);
     else set.has_shape = false, set.shape.pos = set.emit->pos;
     if (!set.has_shape && n["pinned"]) p.fail(n["pinned"], "set '" + set.name + "' has no shape to pin: its particles come from its emitter");
     if (n["boundary"]) set.boundary = p.boolean(n["boundary"], "boundary");
+    if (n["overlaps"]) set.overlaps = p.boolean(n["overlaps"], "overlaps");
     if (n["density"]) set.density = p.number_in(n["density"], "density", 0.0, 1e6, true, "a density in kg/m^3 > 0");
     parse_set_motion(p, n, set, scene.dimensions);
     if (const YAML::Node b = n["behaviors"]) {
@@ -509,7 +510,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
     if (sampled.empty())
       throw SceneError(at + "the shape of set '" + ss.name + "' holds no particle at particle_spacing " +
                        std::to_string(scene.spacing) + " m");
-    const auto points = occupied.keep_free(sampled);
+    const auto points = ss.overlaps ? sampled : occupied.keep_free(sampled);
     if (points.empty())
       throw SceneError(at + "the shape of set '" + ss.name + "' lies wholly inside earlier sets (a set keeps only the "
                        "points of its shape that earlier sets do not hold)");

@@ -89,6 +89,7 @@ struct SetSpec {
   std::string name;
   ShapeSpec shape;
   bool has_shape = true;  // false: an emitter's set that starts empty
+  bool overlaps = false;  // its points are neither thinned by earlier sets nor thin later ones (control particles)
   std::optional<EmitSpec> emit;
   bool boundary = false;
   double density = 1000.0;

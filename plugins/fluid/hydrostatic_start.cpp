@@ -97,8 +97,8 @@ void hydrostatic_start(const usph_pass_context& c) {
 namespace usph_fluid {
 
 // ABI 1.4: emitted particles get the volume the setup pass gives a fluid particle, and a derived speed of sound
-// that covers their fall: c >= 10 sqrt(2 g H + v^2), H from the highest fluid particle to the lowest particle of
-// the scene (a floor), v the fastest new particle (an emitter into an empty set has no height at setup). Raising c
+// that covers their fall: c >= 10 sqrt(2 g H + v^2), H from the highest fluid particle to the lowest boundary
+// particle (a floor; without boundaries the lowest particle), v the fastest new particle (an emitter into an empty set has no height at setup). Raising c
 // mid-run raises the pressure of fluid compressed under the old one: a small jolt, once.
 void fluid_particles_added(const usph_pass_context& c) {
   double* v = usph::sdk::data(c, volume);
@@ -111,10 +111,14 @@ void fluid_particles_added(const usph_pass_context& c) {
     for (uint32_t a = 0; a < c.dimensions; ++a) v2 += c.velocity[a][i] * c.velocity[a][i];
     if (usph::sdk::weight(c, i) > 0.0) vmax2 = std::max(vmax2, v2);
   }
+  // The floor: the lowest boundary particle (fluid that fell off the scene does not count), else the lowest particle.
+  double lowest = bottom;
   for (int32_t i = 0; i < c.particle_count; ++i) {
-    bottom = std::min(bottom, c.position[1][i]);
+    lowest = std::min(lowest, c.position[1][i]);
+    if (is_boundary(c, i)) bottom = std::min(bottom, c.position[1][i]);
     if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) top = std::max(top, c.position[1][i]);
   }
+  if (bottom == std::numeric_limits<double>::max()) bottom = lowest;
   Instance& in = instance(c);
   if (in.dfsph || !(top >= bottom)) return;
   const double g = usph::sdk::get(c, reference_gravity, 0);
@@ -125,7 +129,7 @@ void fluid_particles_added(const usph_pass_context& c) {
   in.derived_c = needed;
   const std::string msg = "speed_of_sound derived anew for emitted fluid: c = " + std::to_string(needed) +
                           " m/s = 10 sqrt(2 g H + v^2), H = " + std::to_string(top - bottom + c.spacing) +
-                          " m from the highest fluid particle to the lowest particle, v = " + std::to_string(std::sqrt(vmax2)) + " m/s";
+                          " m from the highest fluid particle to the floor, v = " + std::to_string(std::sqrt(vmax2)) + " m/s";
   usph::sdk::report(c, USPH_LOG_INFO, msg.c_str());
 }
 

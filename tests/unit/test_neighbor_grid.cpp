@@ -20,7 +20,8 @@ struct Setup {
 
 // Brute force: pairs (gid_i, gid_j) with minimum-image distance < H, honouring the mask.
 std::set<std::pair<int64_t, int64_t>> brute_force(const ParticleStore& ps, const GridSettings& gs,
-                                                  const InteractionMask& mask) {
+                                                  const InteractionMask& mask, double radius = 0.0) {
+  if (radius == 0.0) radius = gs.support;
   std::set<std::pair<int64_t, int64_t>> out;
   const int32_t n = ps.size();
   for (int32_t i = 0; i < n; ++i) {
@@ -34,7 +35,7 @@ std::set<std::pair<int64_t, int64_t>> brute_force(const ParticleStore& ps, const
         if (L > 0) d -= L * std::nearbyint(d / L);
         r2 += d * d;
       }
-      if (r2 < gs.support * gs.support) out.emplace(ps.ids()[i], ps.ids()[j]);
+      if (r2 < radius * radius) out.emplace(ps.ids()[i], ps.ids()[j]);
     }
   }
   return out;
@@ -91,6 +92,49 @@ void run_case(const Setup& s, int sets, bool mask_off) {
 }
 
 }  // namespace
+
+// The wide list (ABI 1.4): radius 2 H from the same cells, between set 0 and the others only (a control set and
+// the fluid), equal to a brute-force search, each list in particle order.
+void wide_case(const Setup& s) {
+  std::mt19937 rng(99 + s.dims);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ParticleStore ps;
+  const int32_t n = s.dims == 3 ? 1200 : 800;
+  ps.append(n);
+  GridSettings gs;
+  gs.dimensions = s.dims;
+  gs.support = 0.09;
+  if (s.periodic) gs.period_length = {1.0, 1.0, s.dims == 3 ? 1.0 : 0.0};
+  for (int32_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) ps.x(a)[i] = a < s.dims ? u(rng) : 0.0;
+    ps.ids()[i] = i;
+    ps.sets()[i] = i % 5 == 0 ? 0 : 1 + i % 2;
+  }
+  InteractionMask wide(3);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) wide.set(a, b, (a == 0) != (b == 0));
+  NeighborGrid grid(gs);
+  std::vector<int32_t> perm;
+  const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
+  grid.sort(xs, n, perm);
+  ps.permute(perm);
+  const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
+  grid.build(sorted, ps.sets(), InteractionMask(3), n);
+  std::vector<int32_t> off, nb;
+  grid.build_wide(sorted, ps.sets(), wide, n, 2.0 * gs.support, off, nb);
+  std::set<std::pair<int64_t, int64_t>> listed;
+  for (int32_t i = 0; i < n; ++i)
+    for (int32_t k = off[size_t(i)]; k < off[size_t(i) + 1]; ++k) {
+      EXPECT_TRUE(listed.emplace(ps.ids()[i], ps.ids()[nb[size_t(k)]]).second) << "duplicate neighbor";
+      if (k > off[size_t(i)]) EXPECT_LT(nb[size_t(k) - 1], nb[size_t(k)]) << "not in particle order";
+    }
+  const auto expected = brute_force(ps, gs, wide, 2.0 * gs.support);
+  EXPECT_GT(expected.size(), size_t(n) / 2);
+  EXPECT_EQ(listed, expected) << s.dims << "D periodic=" << s.periodic;
+}
+
+TEST(NeighborGrid, WideListMatchesBruteForce2D) { wide_case({2, false}); }
+TEST(NeighborGrid, WideListMatchesBruteForcePeriodic3D) { wide_case({3, true}); }
 
 TEST(NeighborGrid, MatchesBruteForce2D) { run_case({2, false}, 1, false); }
 TEST(NeighborGrid, MatchesBruteForce3D) { run_case({3, false}, 1, false); }

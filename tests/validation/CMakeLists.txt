@@ -1,11 +1,11 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky cloth emitter)
+foreach(t hydrostatic dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky cloth emitter control)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USPH_REFDATA_DIR="${USPH_REFDATA_DIR}" USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}")
-  add_dependencies(test_${t} fluid gravity heat elastic rigid sand cloth)
+  add_dependencies(test_${t} fluid gravity heat elastic rigid sand cloth control)
 endforeach()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(test_elastic PRIVATE Eigen3::Eigen)
@@ -14,6 +14,7 @@ target_link_libraries(test_rigid PRIVATE Eigen3::Eigen)
 target_link_libraries(test_ducky PRIVATE Eigen3::Eigen)
 target_link_libraries(test_cloth PRIVATE Eigen3::Eigen)
 target_link_libraries(test_emitter PRIVATE Eigen3::Eigen)
+target_link_libraries(test_control PRIVATE Eigen3::Eigen)
 add_test(NAME validation_hydrostatic_coarse COMMAND test_hydrostatic --gtest_filter=Hydrostatic.*)
 add_test(NAME validation_dambreak_coarse COMMAND test_dambreak --gtest_filter=DamBreak.*)
 add_test(NAME validation_timeline_coarse COMMAND test_timeline_scenes --gtest_filter=LayeredFluids.*:WaterToHoney.*)
@@ -26,9 +27,10 @@ add_test(NAME validation_rigid_coarse COMMAND test_rigid --gtest_filter=-*Fine.*
 add_test(NAME validation_sand_coarse COMMAND test_sand --gtest_filter=-*Fine.*)
 add_test(NAME validation_cloth COMMAND test_cloth)
 add_test(NAME validation_emitter COMMAND test_emitter)
+add_test(NAME validation_control COMMAND test_control)
 set_tests_properties(validation_hydrostatic_coarse validation_dambreak_coarse validation_timeline_coarse
   validation_fluid_parameters validation_dfsph_coarse validation_heat validation_elastic_coarse validation_candle_coarse
-  validation_rigid_coarse validation_sand_coarse validation_cloth validation_emitter PROPERTIES
+  validation_rigid_coarse validation_sand_coarse validation_cloth validation_emitter validation_control PROPERTIES
   LABELS validation TIMEOUT 600)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_dambreak_fine COMMAND test_dambreak --gtest_filter=DamBreakFine.*)

@@ -228,3 +228,32 @@ TEST(ClothFreeSheet, MomentumIsConserved) {
               validation::kinetic_energy(sim) + cloth_energy(sim));
   EXPECT_LT(drift, 1e-12 * scale);
 }
+
+// examples/scenes/hanging_cloth.yaml at a coarse spacing (4 cm) to 0.8 s: no blow-up; the curtain's pinned corners
+// stay put and it hangs its full height; the dropped sheet rests on the ball (its highest point within 2 d of the
+// ball's top, and nothing below the tray's floor); the shower has poured.
+TEST(ClothScenes, HangingClothRunsCoarse) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/hanging_cloth.yaml", 0.04);
+  auto& sim = *run->sim;
+  sim.setup();
+  sim.advance_to(0.8);
+  const auto& ps = sim.particles();
+  const int curtain = validation::set_index(sim, "curtain"), drape = validation::set_index(sim, "drape");
+  const int shower = validation::set_index(sim, "shower");
+  double curtain_lo = 1e9, drape_hi = -1e9, drape_lo = 1e9, fastest = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    const double y = ps.x(1)[i];
+    if (ps.sets()[i] == curtain) curtain_lo = std::min(curtain_lo, y);
+    if (ps.sets()[i] == drape) drape_hi = std::max(drape_hi, y), drape_lo = std::min(drape_lo, y);
+    fastest = std::max(fastest, std::hypot(ps.v(0)[i], ps.v(1)[i], ps.v(2)[i]));
+  }
+  std::printf("hanging cloth (d = 4 cm): %d particles (%d of water), %lld steps to 0.8 s; curtain down to y = %.3f m, "
+              "dropped sheet from %.3f to %.3f m (ball top 0.6 m), fastest particle %.2f m/s\n",
+              ps.size(), sim.sets()[size_t(shower)].count, static_cast<long long>(sim.steps()), curtain_lo, drape_lo,
+              drape_hi, fastest);
+  EXPECT_NEAR(curtain_lo, 1.1 - 0.6, 0.04 * 0.6) << "the curtain does not hang its height";
+  EXPECT_NEAR(drape_hi, 0.6, 2 * 0.04) << "the sheet does not rest on the ball";
+  EXPECT_GT(drape_lo, 0.0) << "the sheet went through the tray";
+  EXPECT_GT(sim.sets()[size_t(shower)].count, 100);
+  EXPECT_LT(fastest, 10.0);
+}

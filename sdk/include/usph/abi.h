@@ -17,8 +17,10 @@
  * Versions: 1.0 the first release; 1.1 appends usph_property_desc.unit_2d and usph_behavior_desc.summary, names
  * usph_pass_desc's reserved field flags (USPH_PASS_ON_DEMAND) and adds the status USPH_UNSTABLE; 1.2 appends
  * usph_pass_context.pinned and period_origin; 1.3 appends usph_behavior_desc.save_state and load_state (instance
- * state for checkpoints); 1.4 appends usph_behavior_desc.particles_added (a store that grows: emitters). A 1.0 plugin
- * loads unchanged (the host zero-fills what it lacks).
+ * state for checkpoints); 1.4 appends usph_behavior_desc.particles_added (a store that grows: emitters) and
+ * wide_support_factor with usph_pass_context.wide_support, wide_neighbor_offsets and wide_neighbors (a second, longer
+ * neighbor list between a behavior's sets and the others: control particles). A 1.0 plugin loads unchanged (the
+ * host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -250,6 +252,14 @@ typedef struct usph_pass_context {
   const int32_t* pinned;
   usph_real period_origin[3]; /* 1.2: where each periodic axis starts: the host wraps x into
                                  [period_origin, period_origin + period) */
+
+  /* 1.4: the wide list of a behavior with wide_support_factor > 0 (see there), in its pair passes and hooks from
+   * the begin stage to the end stage; NULL otherwise. wide_neighbors[wide_neighbor_offsets[i] .. [i+1]) are the
+   * particles j closer than wide_support (strict; minimum image) such that exactly one of i, j is of a set that can
+   * carry this behavior, neither of a boundary set, whatever interacts_with says; deterministic order. */
+  usph_real wide_support;
+  const int32_t* wide_neighbor_offsets;
+  const int32_t* wide_neighbors;
 } usph_pass_context;
 
 typedef usph_status (*usph_kernel_fn)(const usph_pass_context* ctx);
@@ -357,6 +367,12 @@ typedef struct usph_behavior_desc {
    * as of the last step; write only the new particles. A behavior without it sees the new particles with channel
    * defaults. Particle counts change only here, between steps. */
   usph_status (*particles_added)(const usph_pass_context* ctx);
+
+  /* 1.4, optional: > 1 asks for a second neighbor list of radius wide_support_factor x support (at most 4), built
+   * every step the behavior is active from the same grid: it pairs the particles of the sets that can carry the
+   * behavior with those of every other non-boundary set, both ways, and nothing else (control particles and the
+   * fluid they steer; usph_pass_context.wide_*). The main lists stay at the support. 0: none. */
+  usph_real wide_support_factor;
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {

@@ -58,6 +58,12 @@ class NeighborGrid {
   // Builds the CSR lists for positions already in sorted order (after the permutation was applied).
   void build(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n);
 
+  // A second list from the same cells (after build(), same order), of radius `radius` >= H: for every particle of a
+  // row set of `mask`, the particles of its allowed column sets closer than radius, self excluded, each list in
+  // particle order. Throws std::runtime_error when a periodic axis is too short for the radius.
+  void build_wide(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n,
+                  double radius, std::vector<int32_t>& offsets, std::vector<int32_t>& neighbors);
+
   const std::vector<int32_t>& offsets() const { return offsets_; }
   const std::vector<int32_t>& neighbors() const { return neighbors_; }
   int64_t pair_count() const { return int64_t(neighbors_.size()); }
@@ -75,7 +81,8 @@ class NeighborGrid {
   };
   void compute_keys(const double* const x[3], int32_t n);
   void find_cells();
-  int gather_ranges(size_t cell, CellRange* out) const;
+  // The particle ranges of the cells within `reach` cells of `cell` (out holds (2 reach + 1)^D entries).
+  int gather_ranges(size_t cell, CellRange* out, int reach) const;
 
   GridSettings settings_;
   std::array<double, 3> cell_{};
@@ -91,6 +98,7 @@ class NeighborGrid {
   std::vector<int32_t> offsets_, neighbors_;
   std::vector<int32_t> counts_;
   std::vector<std::vector<int32_t>> block_buffers_;  // per block of cells, reused every step
+  std::vector<std::vector<int32_t>> wide_buffers_;   // per cell, for build_wide
 };
 
 // Morton code helpers (exposed for tests).

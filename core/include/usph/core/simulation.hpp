@@ -214,6 +214,7 @@ class Simulation {
 
   void allocate_channels();
   void plan_neighbors();
+  void plan_wide_lists();
   void create_instances();
   void plan_blend();
   // first: the storage decisions too; grown_from >= 0: particles from there on are new (an emission), so every
