@@ -8,7 +8,8 @@ add_library(usph_core STATIC
   src/simulation_step.cpp
   src/simulation_checkpoint.cpp
   src/simulation_pass_checks.cpp
-  src/simulation_emit.cpp)
+  src/simulation_emit.cpp
+  src/simulation_kinematic.cpp)
 add_library(usph::core ALIAS usph_core)
 target_include_directories(usph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -112,7 +112,7 @@ void Simulation::add_particles(int set, const std::vector<std::array<double, 3>>
     }
     store_.sets()[i] = set;
     store_.ids()[i] = next_global_id_++;
-    store_.pins()[i] = pin ? 1 : 0;
+    store_.pins()[i] = pin ? int32_t(pinned[k]) : 0;
   }
   sets_.at(size_t(set)).count += int32_t(positions.size());
 }
@@ -181,6 +181,15 @@ void Simulation::prepare() {
   if (prepared_) return;
   if (store_.size() == 0) throw SimulationError("the scene has no particles");
   allocate_channels();
+  if (!kinematics_.empty()) {
+    ChannelSpec o;
+    o.name = "kinematic_origin";
+    o.doc = "where a kinematic particle was at setup: its motion maps this point";
+    o.unit = "m";
+    o.components = 3;
+    o.output = false;
+    kinematic_origin_ = store_.add_channel(o);
+  }
   plan_blend();
   evaluate_blend(true);
   create_instances();
@@ -204,6 +213,12 @@ void Simulation::setup() {
     return ids[a] < ids[b];
   });
   store_.permute(order);
+  if (kinematic_origin_ >= 0) {
+    Channel& o = store_.channel(kinematic_origin_);
+    for (int32_t i = 0; i < store_.size(); ++i)
+      for (uint32_t a = 0; a < 3; ++a) o.reals(a)[i] = store_.x(int(a))[i];
+    apply_kinematics(time_);
+  }
 
   if (grid_) sort_and_build(true);
   refresh_views();

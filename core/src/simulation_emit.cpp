@@ -92,7 +92,7 @@ int64_t Simulation::emitted(size_t k) const { return emitters_.at(k).emitted; }
 void Simulation::emit_due() {
   const double from = emitted_until_, to = time_;
   emitted_until_ = time_;
-  const double d = settings_.spacing, clearance = 0.9 * d;
+  const double d = settings_.spacing, clearance = 0.95 * d;
   const int dims = settings_.dimensions;
   for (Emitter& em : emitters_) {
     const EmitterSpec& s = em.spec;

@@ -446,13 +446,14 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   });
   if (checking_) check_outputs(nullptr, -1, USPH_STAGE_INTEGRATE, 0, n);
   run_stage(USPH_STAGE_INTEGRATE);
-  // Pins hold whatever the integrate hooks did (a solver's position correction).
+  // Pins hold whatever the integrate hooks did (a solver's position correction); kinematic particles keep their
+  // motion's velocity (their next position comes from the motion at the next step).
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
     for (int32_t i = r.begin(); i < r.end(); ++i) {
       if (!pinned[i]) continue;
       for (int a = 0; a < 3; ++a) {
         x[a][i] = saved_x_[size_t(a) * size_t(n) + size_t(i)];
-        v[a][i] = 0.0;
+        v[a][i] = pinned[i] == 2 ? saved_v_[size_t(a) * size_t(n) + size_t(i)] : 0.0;
       }
     }
   });
@@ -652,6 +653,8 @@ bool Simulation::advance_to(double t) {
     }
     step(limit);
     if (last_limit_ == DtLimit::frame || last_dt_ == limit) time_ = t;
+    // Kinematic particles go where their motion is at the step's end, so frames and the next step see them there.
+    if (!kinematics_.empty()) apply_kinematics(time_);
     // After the landing above, so that a run resumed from here takes the very steps this one would have.
     if (interrupt_ && interrupt_->load(std::memory_order_relaxed) && time_ < t) return false;
   }

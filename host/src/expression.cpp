@@ -140,7 +140,7 @@ struct Expression::Parser {
 
   // Counts the stack as evaluate() will, so that evaluate() can use a fixed array without checks.
   void emit(Op op, const Token& at, double value = 0.0) {
-    if (op == Op::constant || op == Op::x || op == Op::y || op == Op::z) ++stack;
+    if (op == Op::constant || op == Op::x || op == Op::y || op == Op::z || op == Op::t) ++stack;
     if (op == Op::add || op == Op::sub || op == Op::mul || op == Op::div || op == Op::pow) --stack;
     if (stack > max_stack)
       throw ExpressionError(at.column, "expression too complex (more than " + std::to_string(max_stack) +
@@ -222,6 +222,7 @@ struct Expression::Parser {
     if (t.text == "x") return emit(Op::x, t);
     if (t.text == "y") return emit(Op::y, t);
     if (t.text == "z") return emit(Op::z, t);
+    if (t.text == "t") return emit(Op::t, t);
     if (t.text == "pi") return emit(Op::constant, t, std::numbers::pi);
     for (const auto& f : functions)
       if (t.text == f.name) return call(t, f);
@@ -229,7 +230,7 @@ struct Expression::Parser {
       throw ExpressionError(t.column, "unknown function '" + std::string(t.text) + "' (expected one of: " +
                                           function_list() + ")");
     throw ExpressionError(t.column, "unknown name '" + std::string(t.text) +
-                                        "' (expected x, y, z, pi or one of the functions " + function_list() + ")");
+                                        "' (expected x, y, z, t, pi or one of the functions " + function_list() + ")");
   }
 
   void call(const Token& t, const Function& f) {
@@ -262,7 +263,7 @@ Expression Expression::parse(const std::string& text) {
   return Expression(text, std::move(parser.code));
 }
 
-double Expression::evaluate(double x, double y, double z) const {
+double Expression::evaluate(double x, double y, double z, double t) const {
   // parse() proved that the code never holds more than max_stack values, and that it leaves exactly one.
   std::array<double, max_stack> s;
   int n = 0;
@@ -272,6 +273,7 @@ double Expression::evaluate(double x, double y, double z) const {
       case Op::x: s[n++] = x; break;
       case Op::y: s[n++] = y; break;
       case Op::z: s[n++] = z; break;
+      case Op::t: s[n++] = t; break;
       case Op::neg: s[n - 1] = -s[n - 1]; break;
       case Op::add: --n, s[n - 1] += s[n]; break;
       case Op::sub: --n, s[n - 1] -= s[n]; break;
@@ -293,7 +295,11 @@ double Expression::evaluate(double x, double y, double z) const {
 }
 
 bool Expression::uses(char variable) const {
-  const Op wanted = variable == 'x' ? Op::x : variable == 'y' ? Op::y : variable == 'z' ? Op::z : Op::constant;
+  const Op wanted = variable == 'x'   ? Op::x
+                   : variable == 'y' ? Op::y
+                   : variable == 'z' ? Op::z
+                   : variable == 't' ? Op::t
+                                     : Op::constant;
   if (wanted == Op::constant) return false;
   for (const Instruction& i : code_)
     if (i.op == wanted) return true;

@@ -41,7 +41,7 @@ double machine_memory() {
 }  // namespace
 
 double shape_particle_bound(const ShapeSpec& sh, int dims, double d) {
-  if (sh.kind == ShapeSpec::Kind::sheet) return sheet_particle_bound(sh, dims, d);
+  if (sh.kind == ShapeSpec::Kind::sheet || sh.kind == ShapeSpec::Kind::tube) return sheet_particle_bound(sh, dims, d);
   double full = 1.0, inner = 1.0;
   for (int a = 0; a < dims; ++a) {
     const size_t k = size_t(a);

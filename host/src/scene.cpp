@@ -92,15 +92,17 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
 
 ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'shape'");
-  p.check_keys(n, {"box", "sphere", "sheet", "hollow", "layers", "open_top"}, "'shape'");
+  p.check_keys(n, {"box", "sphere", "sheet", "tube", "hollow", "layers", "open_top"}, "'shape'");
   ShapeSpec sh;
   sh.pos = Parser::pos(n);
-  const bool box = bool(n["box"]), sphere = bool(n["sphere"]), sheet = bool(n["sheet"]);
-  if (int(box) + int(sphere) + int(sheet) != 1) p.fail(n, "a shape needs exactly one of 'box', 'sphere' or 'sheet'");
-  if (sheet) {
-    parse_sheet(p, n["sheet"], dims, sh);
+  const bool box = bool(n["box"]), sphere = bool(n["sphere"]), sheet = bool(n["sheet"]), tube = bool(n["tube"]);
+  if (int(box) + int(sphere) + int(sheet) + int(tube) != 1)
+    p.fail(n, "a shape needs exactly one of 'box', 'sphere', 'sheet' or 'tube'");
+  if (sheet || tube) {
+    if (sheet) parse_sheet(p, n["sheet"], dims, sh);
+    else parse_tube(p, n["tube"], dims, sh);
     for (const char* key : {"hollow", "layers", "open_top"})
-      if (n[key]) p.fail(n[key], std::string("'") + key + "' is for boxes; a sheet is one particle thick");
+      if (n[key]) p.fail(n[key], std::string("'") + key + "' is for boxes; a sheet or tube is one particle thick");
     return sh;
   }
   if (box) {
@@ -138,7 +140,8 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
     set.pos = Parser::pos(it->first);
     const YAML::Node n = it->second;
     p.expect_map(n, "set '" + set.name + "'");
-    p.check_keys(n, {"shape", "emit", "boundary", "behaviors", "velocity", "pinned", "density", "interacts_with", "overlaps"},
+    p.check_keys(n, {"shape", "emit", "boundary", "behaviors", "velocity", "pinned", "kinematic", "density", "interacts_with",
+                     "overlaps"},
                  "set '" + set.name + "'");
     if (n["emit"]) set.emit = parse_emit(p, n["emit"], scene.dimensions);
     if (n["shape"] || !set.emit) set.shape = parse_shape(p, p.required(n, "shape", "set '" + set.name + "' (or 'emit')"), scene.dimensions);
@@ -185,6 +188,8 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
       p.fail(n["behaviors"], "boundary set '" + set.name + "' is static and takes no behaviors (a wall that carries "
                              "a behavior, such as heat, is a set with pinned: true)");
     if (set.boundary && set.pinned) p.fail(n["pinned"], "boundary set '" + set.name + "' is static already; 'pinned' is for sets with behaviors");
+    if (set.boundary && set.kinematic) p.fail(n["kinematic"], "boundary set '" + set.name + "' is static; a moving wall is a set with 'kinematic' and no 'boundary'");
+    if (!set.has_shape && set.kinematic) p.fail(n["kinematic"], "set '" + set.name + "' has no shape to move: its particles come from its emitter");
     scene.sets.push_back(std::move(set));
   }
   if (scene.sets.empty()) p.fail(sets, "the scene defines no particle sets");
@@ -411,7 +416,7 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
 }
 
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
-  if (sh.kind == ShapeSpec::Kind::sheet) return sample_sheet(sh, dims, d);
+  if (sh.kind == ShapeSpec::Kind::sheet || sh.kind == ShapeSpec::Kind::tube) return sample_sheet(sh, dims, d);
   std::vector<std::array<double, 3>> out;
   std::array<double, 3> lo{}, hi{};
   int64_t n[3] = {1, 1, 1};
@@ -517,6 +522,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
     check_cluster_size(scene, ss, points.size());
     sim->add_particles(set_index[k], points, initial_velocities(scene, ss, points), pin_flags(scene, ss, points));
     if (ss.pinned && std::isfinite(ss.pinned->until)) sim->release_pins_at(set_index[k], ss.pinned->until);
+    if (ss.kinematic) add_kinematic(*sim, set_index[k], *ss.kinematic, scene.dimensions);
   }
   add_emitters(scene, *sim, set_index);
   for (size_t k = 0; k < scene.sets.size(); ++k) {

@@ -35,9 +35,10 @@ struct SourcePos {
 };
 
 struct ShapeSpec {
-  enum class Kind { box, sphere, sheet } kind = Kind::box;
+  enum class Kind { box, sphere, sheet, tube } kind = Kind::box;
   std::array<double, 3> min{}, max{}, center{};  // a sheet's min and max: its bounding box
-  std::array<double, 3> origin{}, u{}, v{};      // a sheet's corner and unit directions (v orthogonal to u; 0 in 2D)
+  std::array<double, 3> origin{}, u{}, v{};      // a sheet's corner and unit directions (v orthogonal to u; 0 in 2D);
+                                                 // a tube's base centre and axis (u)
   std::array<double, 2> size{};                  // a sheet's extent along u and v, m
   double radius = 0.0;
   bool hollow = false;
@@ -85,6 +86,17 @@ struct EmitSpec {
   SourcePos pos;
 };
 
+// `kinematic: {center, axis, angle, offset, box}`: the set (or its particles inside `box`) follows a rigid motion of
+// its initial positions: rotation by angle(t) (rad) about axis through center, then translation offset(t) (m); the
+// expressions are in t (s). Set by set_motion.cpp.
+struct KinematicSpec {
+  std::array<double, 3> center{}, axis{0.0, 0.0, 1.0};
+  std::optional<Expression> angle;
+  std::vector<Expression> offset;  // empty or one per axis
+  std::vector<PinSpec::Box> boxes;  // empty: the whole set
+  SourcePos pos;
+};
+
 struct SetSpec {
   std::string name;
   ShapeSpec shape;
@@ -95,6 +107,7 @@ struct SetSpec {
   double density = 1000.0;
   VelocitySpec velocity;
   std::optional<PinSpec> pinned;
+  std::optional<KinematicSpec> kinematic;
   std::vector<BehaviorUse> behaviors;
   std::optional<std::vector<std::string>> interacts_with;
   std::vector<SourcePos> interacts_with_pos;

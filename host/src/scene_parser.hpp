@@ -147,12 +147,17 @@ ShapeSpec parse_shape(const Parser& p, const YAML::Node& shape_node, int dims);
 
 // `shape: {sheet: ...}` into sh (sheet_shape.cpp).
 void parse_sheet(const Parser& p, const YAML::Node& sheet_node, int dims, ShapeSpec& sh);
+// `shape: {tube: {center, axis, radius, height}}`: the open side of a cylinder, one particle thick (sheet_shape.cpp).
+void parse_tube(const Parser& p, const YAML::Node& tube_node, int dims, ShapeSpec& sh);
 
 // `emit` of a set (emitter_spec.cpp); names are checked by check_emitters once every set is parsed.
 EmitSpec parse_emit(const Parser& p, const YAML::Node& emit_node, int dims);
 void check_emitters(const Parser& p, const YAML::Node& sets_node, const SceneSpec& scene);
 // Hands each set's emitter to the simulation (after its sets are added; set_index: the simulation's index of each).
 void add_emitters(const SceneSpec& scene, core::Simulation& sim, const std::vector<int>& set_index);
+
+// A set's kinematic motion handed to the simulation (set_motion.cpp).
+void add_kinematic(core::Simulation& sim, int set, const KinematicSpec& k, int dims);
 
 // `velocity` and `pinned` of a set (set_motion.cpp).
 void parse_set_motion(const Parser& p, const YAML::Node& set_node, SetSpec& set, int dims);

@@ -1,6 +1,7 @@
 // The sheet shape, `shape: {sheet: {origin, u, v, size}}`: a rectangle of particles at the spacing in 3D (a line in 2D),
 // for cloth. Points origin + i d u + j d v for 0 <= i d <= size_u, 0 <= j d <= size_v, u and v unit vectors with v
 // made orthogonal to u, so a sheet 1 m wide at d = 0.01 m holds 101 particles across (both edges included).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -65,7 +66,47 @@ void parse_sheet(const Parser& p, const YAML::Node& n, int dims, ShapeSpec& sh) 
   }
 }
 
+void parse_tube(const Parser& p, const YAML::Node& n, int dims, ShapeSpec& sh) {
+  if (dims != 3) p.fail(n, "a tube is a 3D shape (a 2D scene's cloth is a line: use 'sheet')");
+  p.expect_map(n, "'tube'");
+  p.check_keys(n, {"center", "axis", "radius", "height"}, "'tube'");
+  sh.kind = ShapeSpec::Kind::tube;
+  sh.origin = p.vec(p.required(n, "center", "'tube'"), "center", 3);
+  sh.u = n["axis"] ? direction(p, n["axis"], "axis", 3) : std::array<double, 3>{0.0, 1.0, 0.0};
+  sh.radius = p.number_in(p.required(n, "radius", "'tube'"), "radius", 0.0, 1e6, true, "a radius in metres > 0");
+  sh.size = {p.number_in(p.required(n, "height", "'tube'"), "height", 0.0, 1e6, true, "a height in metres > 0"), 0.0};
+  for (int a = 0; a < 3; ++a) {
+    const double reach = sh.radius + sh.size[0] * std::abs(sh.u[size_t(a)]);
+    sh.min[size_t(a)] = sh.origin[size_t(a)] - reach, sh.max[size_t(a)] = sh.origin[size_t(a)] + reach;
+  }
+}
+
+namespace {
+// A tube's points: rings one spacing apart up the axis from the base centre, each of round(2 pi r / d) points.
+std::vector<std::array<double, 3>> sample_tube(const ShapeSpec& sh, double d) {
+  const std::array<double, 3>& a = sh.u;
+  // Two unit vectors across the axis.
+  std::array<double, 3> e1 = std::abs(a[0]) < 0.9 ? std::array<double, 3>{1.0, 0.0, 0.0} : std::array<double, 3>{0.0, 1.0, 0.0};
+  const double along = e1[0] * a[0] + e1[1] * a[1] + e1[2] * a[2];
+  for (int k = 0; k < 3; ++k) e1[size_t(k)] -= along * a[size_t(k)];
+  const double l1 = norm(e1);
+  for (double& c : e1) c /= l1;
+  const std::array<double, 3> e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2], a[0] * e1[1] - a[1] * e1[0]};
+  const int64_t around = std::max<int64_t>(3, std::llround(2.0 * M_PI * sh.radius / d));
+  std::vector<std::array<double, 3>> out;
+  for (int64_t j = 0; j < side_points(sh.size[0], d); ++j)
+    for (int64_t i = 0; i < around; ++i) {
+      const double phi = 2.0 * M_PI * double(i) / double(around), c = std::cos(phi) * sh.radius, s = std::sin(phi) * sh.radius;
+      std::array<double, 3> x{};
+      for (int k = 0; k < 3; ++k) x[size_t(k)] = sh.origin[size_t(k)] + double(j) * d * a[size_t(k)] + c * e1[size_t(k)] + s * e2[size_t(k)];
+      out.push_back(x);
+    }
+  return out;
+}
+}  // namespace
+
 std::vector<std::array<double, 3>> sample_sheet(const ShapeSpec& sh, int dims, double d) {
+  if (sh.kind == ShapeSpec::Kind::tube) return sample_tube(sh, d);
   std::vector<std::array<double, 3>> out;
   const int64_t nu = side_points(sh.size[0], d), nv = dims == 3 ? side_points(sh.size[1], d) : 1;
   out.reserve(size_t(nu * nv));
@@ -80,6 +121,8 @@ std::vector<std::array<double, 3>> sample_sheet(const ShapeSpec& sh, int dims, d
 }
 
 double sheet_particle_bound(const ShapeSpec& sh, int dims, double d) {
+  if (sh.kind == ShapeSpec::Kind::tube)
+    return double(side_points(sh.size[0], d)) * double(std::max<int64_t>(3, std::llround(2.0 * M_PI * sh.radius / d)));
   return double(side_points(sh.size[0], d)) * (dims == 3 ? double(side_points(sh.size[1], d)) : 1.0);
 }
 

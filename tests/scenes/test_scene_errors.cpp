@@ -131,6 +131,9 @@ const std::vector<std::string> error_scenes = {
     "emit_from_itself",              // a set emitting from its own particles would run away
     "emit_into_rigid_set",           // a body is fixed at setup
     "emit_end_before_start",         // an emitter that ends before it starts
+    "kinematic_angle_uses_x",        // a motion is a function of t alone
+    "kinematic_without_motion",      // neither angle nor offset
+    "tube_in_2d",                    // a tube is 3D
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -123,8 +123,8 @@ TEST(Expression, EvaluatesIdenticallyFromSeveralThreads) {
 }
 
 TEST(ExpressionError, UnknownNameListsWhatExists) {
-  expect_error("2*foo", 3, "unknown name 'foo' (expected x, y, z, pi or one of the functions " + functions + ")");
-  expect_error("X", 1, "unknown name 'X' (expected x, y, z, pi or one of the functions " + functions + ")");
+  expect_error("2*foo", 3, "unknown name 'foo' (expected x, y, z, t, pi or one of the functions " + functions + ")");
+  expect_error("X", 1, "unknown name 'X' (expected x, y, z, t, pi or one of the functions " + functions + ")");
 }
 
 TEST(ExpressionError, UnknownFunctionListsTheFunctions) {

@@ -126,7 +126,9 @@ void wide_case(const Setup& s) {
   for (int32_t i = 0; i < n; ++i)
     for (int32_t k = off[size_t(i)]; k < off[size_t(i) + 1]; ++k) {
       EXPECT_TRUE(listed.emplace(ps.ids()[i], ps.ids()[nb[size_t(k)]]).second) << "duplicate neighbor";
-      if (k > off[size_t(i)]) EXPECT_LT(nb[size_t(k) - 1], nb[size_t(k)]) << "not in particle order";
+      if (k > off[size_t(i)]) {
+        EXPECT_LT(nb[size_t(k) - 1], nb[size_t(k)]) << "not in particle order";
+      }
     }
   const auto expected = brute_force(ps, gs, wide, 2.0 * gs.support);
   EXPECT_GT(expected.size(), size_t(n) / 2);

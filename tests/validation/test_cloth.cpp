@@ -257,3 +257,44 @@ TEST(ClothScenes, HangingClothRunsCoarse) {
   EXPECT_GT(sim.sets()[size_t(shower)].count, 100);
   EXPECT_LT(fastest, 10.0);
 }
+
+// examples/scenes/dress.yaml (the paper's figure 8) at a coarse spacing (3 cm) to 0.6 s: no blow-up; the waistband
+// turns with the body (its particles where the body's motion puts them); paint has been emitted onto the skirt and
+// at least 80 % of it is held within 2 H of a skirt particle.
+TEST(ClothScenes, DressRunsCoarse) {
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dress.yaml", 0.03);
+  auto& sim = *run->sim;
+  sim.setup();
+  sim.advance_to(0.6);
+  const auto& ps = sim.particles();
+  const int skirt = validation::set_index(sim, "skirt"), paint = validation::set_index(sim, "paint");
+  const double H = sim.support();
+  int held = 0, painted = 0;
+  double fastest = 0.0;
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    fastest = std::max(fastest, std::hypot(ps.v(0)[i], ps.v(1)[i], ps.v(2)[i]));
+    if (ps.sets()[i] != paint) continue;
+    ++painted;
+    for (int32_t j = 0; j < ps.size(); ++j)
+      if (ps.sets()[j] == skirt && std::hypot(ps.x(0)[i] - ps.x(0)[j], ps.x(1)[i] - ps.x(1)[j], ps.x(2)[i] - ps.x(2)[j]) < 2.0 * H) {
+        ++held;
+        break;
+      }
+  }
+  // The waistband's radius about the body's axis (x offset 0.05 sin(4 t)) stays the tube's 0.14 m.
+  const double cx = 0.05 * std::sin(4.0 * 0.6);
+  double worst = 0.0;
+  int band = 0;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == skirt && ps.pins()[i] == 2)
+      ++band, worst = std::max(worst, std::abs(std::hypot(ps.x(0)[i] - cx, ps.x(2)[i]) - 0.14));
+  std::printf("dress (d = 3 cm): %d particles, %lld steps to 0.6 s; %d paint particles, %d (%.0f %%) held within 2 H "
+              "of the skirt; waistband of %d particles off its circle by at most %.1e m; fastest particle %.2f m/s\n",
+              ps.size(), static_cast<long long>(sim.steps()), painted, held, 100.0 * held / std::max(1, painted), band,
+              worst, fastest);
+  EXPECT_GT(painted, 100);
+  EXPECT_GE(double(held), 0.8 * painted);
+  EXPECT_GT(band, 10);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(fastest, 10.0);
+}

@@ -247,8 +247,9 @@ typedef struct usph_pass_context {
   const struct usph_host_api* host;
   void* host_context; /* opaque; pass it back to host functions */
 
-  /* 1.2: 1 where the host holds the particle in place (a `pinned` set: zero velocity after integrate), else 0;
-   * never NULL from a 1.2 host. Read it through usph::sdk::pinned, which checks struct_size. */
+  /* 1.2: nonzero where the host moves the particle itself, else 0: 1 held in place (a `pinned` set: zero velocity
+   * after integrate), 2 (1.4) kinematic (a prescribed motion, with its velocity); forces move neither. Never NULL
+   * from a 1.2 host. Read it through usph::sdk::pinned, which checks struct_size. */
   const int32_t* pinned;
   usph_real period_origin[3]; /* 1.2: where each periodic axis starts: the host wraps x into
                                  [period_origin, period_origin + period) */

@@ -1,4 +1,4 @@
-# expect: velocity_expression_unknown_name.yaml:10:50: error: velocity expression '0.1 * sin(pi * q)': unknown name 'q' (expected x, y, z, pi or one of the functions sin, cos, tan, sinh, cosh, tanh, exp, sqrt, abs)
+# expect: velocity_expression_unknown_name.yaml:10:50: error: velocity expression '0.1 * sin(pi * q)': unknown name 'q' (expected x, y, z, t, pi or one of the functions sin, cos, tan, sinh, cosh, tanh, exp, sqrt, abs)
 scene:
   dimensions: 2
   end: 1

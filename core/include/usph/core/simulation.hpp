@@ -129,11 +129,17 @@ class Simulation {
   void add_particles(int set, const std::vector<std::array<double, 3>>& positions,
                      const std::array<double, 3>& velocity = {0.0, 0.0, 0.0});
   // The same with a velocity per particle (as many as positions) and pins (empty, or one flag per particle: a
-  // pinned particle keeps its position and zero velocity through every step, yet takes part in every pair sum).
+  // pinned particle (1) keeps its position and zero velocity through every step, yet takes part in every pair sum;
+  // a kinematic one (2) follows its set's set_kinematic motion).
   void add_particles(int set, const std::vector<std::array<double, 3>>& positions,
                      const std::vector<std::array<double, 3>>& velocities, const std::vector<uint8_t>& pinned);
   // Whether set a's particles see set b's as neighbors (default: every pair).
   void set_interaction(int a, int b, bool allow);
+  // A kinematic motion (simulation_kinematic.cpp): the particles of `set` flagged 2 in add_particles' pins follow
+  // x(t) = center + T(t) + R(t) (x0 - center) from their positions x0 at setup, with the velocity of that motion;
+  // forces do not move them, yet they take part in every pair sum. motion(t, R, T) fills R (3x3, row-major) and T.
+  // Before setup.
+  void set_kinematic(int set, std::array<double, 3> center, std::function<void(double, double*, double*)> motion);
   // Adds an emitter (its set is marked as growing). Before setup.
   void add_emitter(EmitterSpec emitter);
   // The pinned particles of `set` go free at the first step that starts at or after `time` (s).
@@ -257,6 +263,14 @@ class Simulation {
   double last_dt_ = 0.0;
   std::vector<std::pair<int, double>> pin_releases_;  // (set, time), released ones removed
   void release_due_pins();
+  struct Kinematic {
+    int set;
+    std::array<double, 3> center;
+    std::function<void(double, double*, double*)> motion;
+  };
+  std::vector<Kinematic> kinematics_;
+  ChannelId kinematic_origin_ = -1;
+  void apply_kinematics(double t);
   struct Emitter;
   std::vector<Emitter> emitters_;
   double emitted_until_ = 0.0;  // time up to which emission is accounted for
