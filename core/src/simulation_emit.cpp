@@ -1,6 +1,6 @@
 // Simulation: emitters, the one place where the store grows (DESIGN.md, "a growing store"). At the start of a step,
 // before the sort, each emitter places the particles due since the last step at free sites: a site is free when no
-// particle (of any set, the ones placed in this same emission included) lies closer than 0.9 d. Two modes:
+// particle (of any set, the ones placed in this same emission included) lies closer than 0.95 d. Two modes:
 //  - layers (no rate): every d / |v| seconds a layer at every site, shifted along v by how far it would have
 //    moved since it was due (SPlisHSPlasH's emitters: layers one spacing apart never overlap while they flow);
 //  - rate: rate x time particles, taken round robin over the sites; what cannot be placed (sites blocked) stays

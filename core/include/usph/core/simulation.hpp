@@ -87,7 +87,7 @@ struct ParticleSet {
 };
 
 // An emitter (simulation_emit.cpp): new particles of `set` between steps, at the spacing, never closer than
-// 0.9 d to any particle, with a given velocity.
+// 0.95 d to any particle, with a given velocity.
 struct EmitterSpec {
   int set = -1;                               // receives the particles
   std::vector<std::array<double, 3>> sites;   // nozzle points (a shape sampled at the spacing), or:
