@@ -98,6 +98,21 @@ void Simulation::emit_due() {
     const EmitterSpec& s = em.spec;
     const double span = std::min(to, s.end) - std::max(from, s.start);
     if (!(span > 0.0)) continue;
+    // What is due, before the sites are computed (a surface's normals cost a neighborhood search each).
+    const size_t site_count = s.source_set >= 0 ? 2 * size_t(sets_[size_t(s.source_set)].count) : s.sites.size();
+    if (site_count == 0) continue;
+    const bool round_robin = s.rate > 0.0;
+    const double speed = std::sqrt(s.velocity[0] * s.velocity[0] + s.velocity[1] * s.velocity[1] + s.velocity[2] * s.velocity[2]);
+    int64_t due = 0;
+    if (round_robin) {
+      em.pending = std::min(em.pending + s.rate * span, double(site_count));
+      // A hair of tolerance: the sum of rate x dt over a run lands on an integer a few ulps short.
+      due = int64_t(std::floor(em.pending + 1e-9));
+    } else {
+      em.travelled += speed * span;
+      due = em.travelled >= d * (1.0 - 1e-9) ? 1 : 0;
+    }
+    if (due == 0) continue;
     // The sites now: the nozzle's, or both sides of the source set's surface.
     std::vector<Candidate> sites;
     if (s.source_set >= 0) {
@@ -115,20 +130,12 @@ void Simulation::emit_due() {
     } else {
       for (const Point& p : s.sites) sites.push_back({p, s.velocity});
     }
-    if (sites.empty()) continue;
     // The candidates of this emission.
     std::vector<Candidate> candidates;
-    bool round_robin = s.rate > 0.0;
-    int64_t due = 0;
     if (round_robin) {
-      em.pending = std::min(em.pending + s.rate * span, double(sites.size()));
-      // A hair of tolerance: the sum of rate x dt over a run lands on an integer a few ulps short.
-      due = int64_t(std::floor(em.pending + 1e-9));
       const uint64_t start = em.cursor % sites.size();
       for (size_t k = 0; k < sites.size(); ++k) candidates.push_back(sites[(start + k) % sites.size()]);
     } else {
-      const double speed = std::sqrt(s.velocity[0] * s.velocity[0] + s.velocity[1] * s.velocity[1] + s.velocity[2] * s.velocity[2]);
-      em.travelled += speed * span;
       for (; em.travelled >= d * (1.0 - 1e-9); em.travelled -= d) {
         const double shift = std::max(0.0, em.travelled - d) / speed;
         for (const Candidate& c : sites)

@@ -13,11 +13,12 @@
 #include <Eigen/Dense>
 
 #include "cloth.hpp"
+#include "usph/transitions.hpp"
 
 namespace usph_cloth {
 namespace {
 
-enum Change : int8_t { keep = 0, dropping = -1, capturing = 1 };
+enum Change : int8_t { keep = usph::sdk::rest_keep, dropping = usph::sdk::rest_dropping, capturing = usph::sdk::rest_capturing };
 
 struct Entry {
   int32_t partner;
@@ -185,24 +186,13 @@ const Lattice& lattice(const usph_pass_context& ctx) {
 
 void update_rest_shape(const usph_pass_context& ctx) {
   int32_t* cloth = usph::sdk::data(ctx, state);
-  std::vector<int8_t> change;
-  for (int32_t i = 0; i < ctx.particle_count; ++i) {
-    const bool want = usph::sdk::weight(ctx, i) > 0.0;
-    if (bool(cloth[i]) == want) continue;
-    if (change.empty()) change.assign(size_t(ctx.particle_count), keep);
-    change[size_t(i)] = want ? capturing : dropping;
-  }
-  if (change.empty()) return;
-  if (!ctx.neighbor_offsets) {
-    // No lists this step: drops proceed, captures wait for a step with lists.
-    bool waited = false;
-    for (auto& c : change)
-      if (c == capturing) c = keep, waited = true;
-    if (waited)
-      warn_once(ctx, &Instance::warned_no_lists, "a particle's cloth weight rose above 0 after setup, but its set "
-                "has no neighbor lists to capture a rest shape from (no behavior with a pair pass, such as fluid, is "
-                "active on it): it stays without cloth forces until one is");
-  }
+  usph::sdk::RestTransitions t = usph::sdk::rest_transitions(ctx, cloth);
+  if (t.change.empty()) return;
+  if (t.waiting)
+    warn_once(ctx, &Instance::warned_no_lists, "a particle's cloth weight rose above 0 after setup, but its set "
+              "has no neighbor lists to capture a rest shape from (no behavior with a pair pass, such as fluid, is "
+              "active on it): it stays without cloth forces until one is");
+  const std::vector<int8_t>& change = t.change;
   const std::vector<uint8_t> touched = rebuild(ctx, change, new_entries(ctx, change));
   const usph::kernels::Kernel k = usph::sdk::kernel_of(ctx);
   for (int32_t i = 0; i < ctx.particle_count; ++i) {

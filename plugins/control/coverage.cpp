@@ -2,7 +2,8 @@
 // (Thuerey et al. 2006, sec. 4; El'Beem's prepareControl):
 //   rho_j = sum_i f(q_ij) V_i / d^D,   q = |x_i - c_j| / R_j,   a_j = clamp(1 - rho_j / (0.9 N), 0, 1)
 //   vbar_j = sum_i f(q_ij) v_i / sum_i f(q_ij)                     (the low-pass fluid velocity at j)
-// with N the falloff's integral over a full neighborhood (full_coverage), V_i = m_i / rest_density_i. a_j = 1:
+// with N the falloff's integral over a full neighborhood (full_coverage), V_i = m_i / rest_density_i, over the
+// particles in reach that forces move (pinned and kinematic ones are skipped). a_j = 1:
 // empty, pulling; 0: filled, switched off. A negative attraction (avoidance) keeps a_j = 1, as El'Beem does.
 #include <algorithm>
 #include <cmath>
@@ -24,6 +25,8 @@ void coverage_pass(const usph_pass_context& ctx) {
     double rho = 0.0, fsum = 0.0, fv[3] = {0.0, 0.0, 0.0};
     for (int32_t e = ctx.wide_neighbor_offsets[j]; e < ctx.wide_neighbor_offsets[j + 1]; ++e) {
       const int32_t i = ctx.wide_neighbors[e];
+      // A pinned or kinematic particle (a dancer's body) is no fluid to fill the shape with.
+      if (usph::sdk::pinned(ctx, i)) continue;
       double r2 = 0.0;
       for (uint32_t c = 0; c < ctx.dimensions; ++c) r2 += usph::sdk::delta(ctx, int(c), i, j) * usph::sdk::delta(ctx, int(c), i, j);
       const double f = falloff(std::sqrt(r2) / R);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "elastic.hpp"
+#include "usph/transitions.hpp"
 
 namespace usph_elastic {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 // Fewer bonds than D + 1 (a lattice corner has them) and the corrected gradient is ill-posed: the particle stays fluid and tries again next step.
 constexpr int min_bonds(int D) { return D + 1; }
 
-enum Change : int8_t { keep = 0, dropping = -1, capturing = 1 };
+enum Change : int8_t { keep = usph::sdk::rest_keep, dropping = usph::sdk::rest_dropping, capturing = usph::sdk::rest_capturing };
 
 struct Entry {
   int32_t partner;
@@ -208,24 +209,11 @@ void warn_no_lists(const usph_pass_context& ctx) {
 }  // namespace
 
 void update_rest_shape(const usph_pass_context& ctx) {
-  const int32_t* solid = usph::sdk::data(ctx, state);
-  std::vector<int8_t> change;
-  for (int32_t i = 0; i < ctx.particle_count; ++i) {
-    const bool want = usph::sdk::weight(ctx, i) > 0.0;
-    if (bool(solid[i]) == want) continue;
-    if (change.empty()) change.assign(size_t(ctx.particle_count), keep);
-    change[size_t(i)] = want ? capturing : dropping;
-  }
-  if (change.empty()) return;
-  if (!ctx.neighbor_offsets) {
-    // No lists this step: only drops can proceed; captures wait for a step with lists.
-    bool warned = false;
-    for (auto& c : change)
-      if (c == capturing) c = keep, warned = true;
-    if (warned) warn_no_lists(ctx);
-  }
-  if (ctx.dimensions == 2) transition<2>(ctx, change);
-  else transition<3>(ctx, change);
+  usph::sdk::RestTransitions t = usph::sdk::rest_transitions(ctx, usph::sdk::data(ctx, state));
+  if (t.change.empty()) return;
+  if (t.waiting) warn_no_lists(ctx);
+  if (ctx.dimensions == 2) transition<2>(ctx, t.change);
+  else transition<3>(ctx, t.change);
 }
 
 }  // namespace usph_elastic
