@@ -1,7 +1,12 @@
 add_library(usph_host STATIC src/plugin_loader.cpp src/scene.cpp src/output.cpp src/study.cpp src/release_delay.cpp src/particle_budget.cpp src/set_motion.cpp src/sheet_shape.cpp src/emitter_spec.cpp src/plate_period.cpp src/granular_runout.cpp src/set_overlap.cpp src/expression.cpp
-  src/output_spec.cpp src/mesh_output.cpp src/run_info.cpp src/elf_check.cpp src/checkpoint.cpp src/interrupt.cpp)
+  src/output_spec.cpp src/mesh_output.cpp src/run_info.cpp src/elf_check.cpp src/checkpoint.cpp src/interrupt.cpp
+  src/gltf_animation.cpp src/mesh_queries.cpp src/skin_shape.cpp src/skin_follow.cpp)
 target_include_directories(usph_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(assimp REQUIRED)
 target_link_libraries(usph_host PUBLIC usph_core yaml-cpp Boost::headers ${CMAKE_DL_LIBS})
+# Only gltf_animation.cpp includes assimp; Eigen for its transforms.
+target_link_libraries(usph_host PRIVATE assimp::assimp Eigen3::Eigen)
 target_compile_definitions(usph_host PUBLIC BOOST_DLL_USE_STD_FS USPH_PLUGIN_SUBDIR="${USPH_PLUGIN_SUBDIR}"
   USPH_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 

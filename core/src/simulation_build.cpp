@@ -103,6 +103,7 @@ void Simulation::add_particles(int set, const std::vector<std::array<double, 3>>
   if (velocities.size() != positions.size() || (!pinned.empty() && pinned.size() != positions.size()))
     throw std::invalid_argument("add_particles: one velocity (and pin flag) per particle");
   const int32_t first = store_.append(int32_t(positions.size()));
+  if (sets_.at(size_t(set)).count == 0) sets_[size_t(set)].first_id = next_global_id_;
   for (size_t k = 0; k < positions.size(); ++k) {
     const size_t i = size_t(first) + k;
     const bool pin = !pinned.empty() && pinned[k];

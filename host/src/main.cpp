@@ -16,6 +16,7 @@
 #include <tbb/global_control.h>
 
 #include "checkpoint.hpp"
+#include "skin_follow.hpp"
 #include "interrupt.hpp"
 #include "mesh_output.hpp"
 #include "output.hpp"
@@ -337,9 +338,11 @@ int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<st
   }
   host::write_run_info(host::run_info_of(scene), writer.dir());
   host::MeshWriter meshes(scene, writer.dir());
+  host::SkinFollow follow(scene, *sim, writer.dir(), from ? from->time : -1.0);
   if (!from) {
     writer.write(*sim, 0);
     meshes.write(*sim, 0);
+    follow.record(*sim);
   }
   host::Checkpointer checkpoints(scene, writer.dir(), identity);
   if (scene.checkpoint.enabled)
@@ -393,6 +396,7 @@ int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<st
       }
       writer.write(*sim, int(frame));
       meshes.write(*sim, int(frame));
+      follow.record(*sim);
       if (host::InterruptGuard::signal_received()) return stop_for_signal(frame);
       if (checkpoints.due_after_frame(frame) || checkpoints.due_by_clock()) checkpoints.write(*sim, writer, frame);
       if (tty)
@@ -408,6 +412,7 @@ int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<st
   }
   if (tty) std::fputs("\n", stderr);
   print_summary(*sim, meshes, writer, frames, elapsed());
+  if (follow.active()) std::cout << follow.summary() << "\n";
   return 0;
 }
 

@@ -8,6 +8,7 @@
 
 #include "scene_parser.hpp"
 #include "set_overlap.hpp"
+#include "skin_shape.hpp"
 
 namespace fs = std::filesystem;
 
@@ -92,17 +93,21 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
 
 ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'shape'");
-  p.check_keys(n, {"box", "sphere", "sheet", "tube", "hollow", "layers", "open_top"}, "'shape'");
+  p.check_keys(n, {"box", "sphere", "sheet", "tube", "gltf", "hollow", "layers", "open_top"}, "'shape'");
   ShapeSpec sh;
   sh.pos = Parser::pos(n);
   const bool box = bool(n["box"]), sphere = bool(n["sphere"]), sheet = bool(n["sheet"]), tube = bool(n["tube"]);
-  if (int(box) + int(sphere) + int(sheet) + int(tube) != 1)
-    p.fail(n, "a shape needs exactly one of 'box', 'sphere', 'sheet' or 'tube'");
-  if (sheet || tube) {
+  const bool gltf = bool(n["gltf"]);
+  if (int(box) + int(sphere) + int(sheet) + int(tube) + int(gltf) != 1)
+    p.fail(n, "a shape needs exactly one of 'box', 'sphere', 'sheet', 'tube' or 'gltf'");
+  if (sheet || tube || gltf) {
     if (sheet) parse_sheet(p, n["sheet"], dims, sh);
-    else parse_tube(p, n["tube"], dims, sh);
+    else if (tube) parse_tube(p, n["tube"], dims, sh);
+    else parse_gltf_shape(p, n["gltf"], dims, sh);
     for (const char* key : {"hollow", "layers", "open_top"})
-      if (n[key]) p.fail(n[key], std::string("'") + key + "' is for boxes; a sheet or tube is one particle thick");
+      if (n[key])
+        p.fail(n[key], std::string("'") + key + "' is for boxes; " +
+                           (gltf ? "a glTF shape is the inside of its mesh" : "a sheet or tube is one particle thick"));
     return sh;
   }
   if (box) {
@@ -190,6 +195,10 @@ void parse_sets(const Parser& p, const YAML::Node& sets, SceneSpec& scene) {
     if (set.boundary && set.pinned) p.fail(n["pinned"], "boundary set '" + set.name + "' is static already; 'pinned' is for sets with behaviors");
     if (set.boundary && set.kinematic) p.fail(n["kinematic"], "boundary set '" + set.name + "' is static; a moving wall is a set with 'kinematic' and no 'boundary'");
     if (!set.has_shape && set.kinematic) p.fail(n["kinematic"], "set '" + set.name + "' has no shape to move: its particles come from its emitter");
+    if (set.kinematic && set.kinematic->skin && set.shape.kind != ShapeSpec::Kind::gltf)
+      p.fail(n["kinematic"]["skin"], "'skin: true' moves a set with the animation of its glTF shape; set '" + set.name +
+                                         "' has no 'shape: {gltf: ...}'");
+    if (set.kinematic && set.kinematic->skin) set.shape.skin_rest = true;
     scene.sets.push_back(std::move(set));
   }
   if (scene.sets.empty()) p.fail(sets, "the scene defines no particle sets");
@@ -417,6 +426,7 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
 
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
   if (sh.kind == ShapeSpec::Kind::sheet || sh.kind == ShapeSpec::Kind::tube) return sample_sheet(sh, dims, d);
+  if (sh.kind == ShapeSpec::Kind::gltf) return sample_gltf(sh, d);
   std::vector<std::array<double, 3>> out;
   std::array<double, 3> lo{}, hi{};
   int64_t n[3] = {1, 1, 1};
@@ -522,7 +532,10 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
     check_cluster_size(scene, ss, points.size());
     sim->add_particles(set_index[k], points, initial_velocities(scene, ss, points), pin_flags(scene, ss, points));
     if (ss.pinned && std::isfinite(ss.pinned->until)) sim->release_pins_at(set_index[k], ss.pinned->until);
-    if (ss.kinematic) add_kinematic(*sim, set_index[k], *ss.kinematic, scene.dimensions);
+    if (ss.kinematic && ss.kinematic->skin)
+      add_skinned_kinematic(*sim, set_index[k], ss.shape, *ss.kinematic, scene.dimensions, points);
+    else if (ss.kinematic)
+      add_kinematic(*sim, set_index[k], *ss.kinematic, scene.dimensions);
   }
   add_emitters(scene, *sim, set_index);
   for (size_t k = 0; k < scene.sets.size(); ++k) {

@@ -29,14 +29,15 @@ class SceneError : public std::runtime_error {
 };
 
 struct Parser;
+class SkinnedMesh;
 
 struct SourcePos {
   int line = 0, column = 0;  // 1-based; 0 when unknown
 };
 
 struct ShapeSpec {
-  enum class Kind { box, sphere, sheet, tube } kind = Kind::box;
-  std::array<double, 3> min{}, max{}, center{};  // a sheet's min and max: its bounding box
+  enum class Kind { box, sphere, sheet, tube, gltf } kind = Kind::box;
+  std::array<double, 3> min{}, max{}, center{};  // a sheet's or a glTF mesh's min and max: its bounding box
   std::array<double, 3> origin{}, u{}, v{};      // a sheet's corner and unit directions (v orthogonal to u; 0 in 2D);
                                                  // a tube's base centre and axis (u)
   std::array<double, 2> size{};                  // a sheet's extent along u and v, m
@@ -44,6 +45,11 @@ struct ShapeSpec {
   bool hollow = false;
   int layers = 2;
   bool open_top = false;
+  // `gltf: {file, animation, scale, origin, time}`: the inside of a skinned mesh posed at `time` (s) of the
+  // animation, scaled by `scale` (m per model unit) and moved to `origin` (skin_shape.cpp).
+  std::shared_ptr<const SkinnedMesh> skin;
+  double skin_scale = 1.0, skin_time = 0.0;
+  bool skin_rest = false;  // the set moves with the skin: its lattice is the bind pose's (set with kinematic skin)
   SourcePos pos;
 };
 
@@ -94,6 +100,7 @@ struct KinematicSpec {
   std::optional<Expression> angle;
   std::vector<Expression> offset;  // empty or one per axis
   std::vector<PinSpec::Box> boxes;  // empty: the whole set
+  bool skin = false;  // `skin: true`: the set's glTF shape follows its animation, the rigid motion on top
   SourcePos pos;
 };
 

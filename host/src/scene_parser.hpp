@@ -158,6 +158,8 @@ void add_emitters(const SceneSpec& scene, core::Simulation& sim, const std::vect
 
 // A set's kinematic motion handed to the simulation (set_motion.cpp).
 void add_kinematic(core::Simulation& sim, int set, const KinematicSpec& k, int dims);
+// The kinematic's rigid motion at t: R (3x3, row-major, about k.axis; z in 2D) and T (the offset).
+void rigid_motion_at(const KinematicSpec& k, int dims, double t, double* R, double* T);
 
 // `velocity` and `pinned` of a set (set_motion.cpp).
 void parse_set_motion(const Parser& p, const YAML::Node& set_node, SetSpec& set, int dims);

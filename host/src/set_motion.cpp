@@ -74,7 +74,7 @@ Expression time_expression(const Parser& p, const YAML::Node& e, const std::stri
 
 KinematicSpec parse_kinematic(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'kinematic'");
-  p.check_keys(n, dims == 3 ? std::vector<std::string>{"center", "axis", "angle", "offset", "box"}
+  p.check_keys(n, dims == 3 ? std::vector<std::string>{"center", "axis", "angle", "offset", "box", "skin"}
                             : std::vector<std::string>{"center", "angle", "offset", "box"},
                dims == 3 ? "'kinematic'" : "'kinematic' (2D: the rotation is about z, no 'axis')");
   KinematicSpec k;
@@ -93,7 +93,9 @@ KinematicSpec parse_kinematic(const Parser& p, const YAML::Node& n, int dims) {
                     (o.IsSequence() ? "a sequence of " + std::to_string(o.size()) : Parser::describe(o)));
     for (int a = 0; a < dims; ++a) k.offset.push_back(time_expression(p, o[a], "offset"));
   }
-  if (!k.angle && k.offset.empty()) p.fail(n, "a kinematic motion needs an 'angle' or an 'offset' (expressions in t)");
+  if (n["skin"]) k.skin = p.boolean(n["skin"], "skin");
+  if (!k.angle && k.offset.empty() && !k.skin)
+    p.fail(n, "a kinematic motion needs an 'angle' or an 'offset' (expressions in t), or 'skin: true'");
   if (n["box"]) k.boxes = parse_boxes(p, n["box"], dims, "'kinematic'");
   return k;
 }
@@ -175,16 +177,18 @@ bool in_boxes(const std::vector<PinSpec::Box>& boxes, const std::array<double, 3
 }
 }  // namespace
 
-void add_kinematic(core::Simulation& sim, int set, const KinematicSpec& k, int dims) {
+void rigid_motion_at(const KinematicSpec& k, int dims, double t, double* R, double* T) {
   // Rodrigues: R = cos a I + sin a [n]x + (1 - cos a) n n^T about the unit axis n (z in 2D).
   const std::array<double, 3> n = dims == 3 ? k.axis : std::array<double, 3>{0.0, 0.0, 1.0};
-  sim.set_kinematic(set, k.center, [k, n, dims](double t, double* R, double* T) {
-    const double a = k.angle ? k.angle->evaluate(0.0, 0.0, 0.0, t) : 0.0, c = std::cos(a), s = std::sin(a);
-    const double cross[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
-    for (int r = 0; r < 3; ++r)
-      for (int q = 0; q < 3; ++q) R[3 * r + q] = (r == q ? c : 0.0) + s * cross[r][q] + (1.0 - c) * n[size_t(r)] * n[size_t(q)];
-    for (int a2 = 0; a2 < 3; ++a2) T[a2] = a2 < dims && !k.offset.empty() ? k.offset[size_t(a2)].evaluate(0.0, 0.0, 0.0, t) : 0.0;
-  });
+  const double a = k.angle ? k.angle->evaluate(0.0, 0.0, 0.0, t) : 0.0, c = std::cos(a), s = std::sin(a);
+  const double cross[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
+  for (int r = 0; r < 3; ++r)
+    for (int q = 0; q < 3; ++q) R[3 * r + q] = (r == q ? c : 0.0) + s * cross[r][q] + (1.0 - c) * n[size_t(r)] * n[size_t(q)];
+  for (int a2 = 0; a2 < 3; ++a2) T[a2] = a2 < dims && !k.offset.empty() ? k.offset[size_t(a2)].evaluate(0.0, 0.0, 0.0, t) : 0.0;
+}
+
+void add_kinematic(core::Simulation& sim, int set, const KinematicSpec& k, int dims) {
+  sim.set_kinematic(set, k.center, [k, dims](double t, double* R, double* T) { rigid_motion_at(k, dims, t, R, T); });
 }
 
 std::vector<uint8_t> pin_flags(const SceneSpec& scene, const SetSpec& set,

@@ -134,6 +134,12 @@ const std::vector<std::string> error_scenes = {
     "kinematic_angle_uses_x",        // a motion is a function of t alone
     "kinematic_without_motion",      // neither angle nor offset
     "tube_in_2d",                    // a tube is 3D
+    "gltf_missing_file",             // a mesh file that is not there
+    "gltf_not_gltf",                 // a mesh file of another format
+    "gltf_unreadable",               // a .gltf that assimp cannot read (assimp's reason quoted)
+    "gltf_unknown_animation",        // the animation names of the file listed
+    "gltf_in_2d",                    // a glTF shape is 3D
+    "skin_without_gltf",             // skin: true moves a glTF shape only
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -26,3 +26,6 @@ endforeach()
 if(USPH_MESH)
   usph_add_gtest(test_particle_surface LABEL mesh SOURCES test_particle_surface.cpp LIBS usph_mesh)
 endif()
+
+usph_add_gtest(test_gltf_animation LABEL unit SOURCES test_gltf_animation.cpp LIBS usph_host)
+target_compile_definitions(test_gltf_animation PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 // Control particles (plugins/control): a blob of water steered into a square of control particles ends covering it
-// and at rest; the coverage is 0 inside fluid and 1 out of its reach; control at weight 0 changes nothing.
+// and at rest; the coverage is 0 inside fluid and 1 out of its reach; control at weight 0 changes nothing; the
+// galloping fox (Fig. 4) runs coarse to its end with the fluid following its skin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 
 #include "elastic_measures.hpp"
 #include "scene_runner.hpp"
+#include "skin_shape.hpp"
 
 namespace {
 
@@ -111,4 +113,50 @@ TEST(Control, WeightZeroIsNoControl) {
   for (size_t k = 0; k < off.size(); ++k) differ += off[k] != none[k] ? 1 : 0;
   std::printf("control at weight 0 against none: %zu of %zu coordinates differ\n", differ, off.size());
   EXPECT_EQ(differ, 0u);
+}
+
+// The paper's figure 4 (examples/scenes/galloping.yaml) at a coarse spacing, to its end: the control particles move
+// with the fox's skin (inside the posed mesh or within half a spacing of its surface), the fluid stays with them
+// through sand, water and honey (at least 90 % of it within one support of the skin at every checked time, the
+// share skin_follow.csv reports), and nothing blows up (every speed under 10 m/s, the scene's fastest skin speed
+// being about 4).
+TEST(GallopingScene, FoxRunsCoarseToTheEndAndTheFluidFollows) {
+  constexpr double coarse = 0.07;
+  // The floor (5 cm thick) gets two layers at the coarse spacing.
+  auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/galloping.yaml", coarse,
+                              [](usph::host::SceneSpec& s) {
+                                for (auto& set : s.sets)
+                                  if (set.name == "floor") set.shape.min[1] = -2.0 * coarse;
+                              });
+  auto& sim = *run->sim;
+  sim.setup();
+  const usph::host::SetSpec* fox = nullptr;
+  for (const auto& s : run->scene.sets)
+    if (s.name == "fox") fox = &s;
+  ASSERT_NE(fox, nullptr);
+  const usph::host::SkinnedMotion skin(fox->shape, *fox->kinematic, 3);
+  const int cps = validation::set_index(sim, "fox"), fluid = validation::set_index(sim, "substance");
+  const auto& ps = sim.particles();
+  const double H = sim.support();
+  for (double t = 0.5; t <= run->scene.end + 1e-9; t += 0.5) {
+    sim.advance_to(t);
+    const auto tris = skin.triangles(t);
+    int followers = 0, near = 0;
+    double worst_cp = 0.0, fastest = 0.0;
+    for (int32_t i = 0; i < ps.size(); ++i) {
+      const usph::host::Point3 x{ps.x(0)[i], ps.x(1)[i], ps.x(2)[i]};
+      fastest = std::max(fastest, std::hypot(ps.v(0)[i], ps.v(1)[i], ps.v(2)[i]));
+      const bool inside = usph::host::winding_number(tris, x) > 0.5;
+      const double off = inside ? 0.0 : usph::host::distance_to_triangles(tris, x);
+      if (ps.sets()[i] == cps) worst_cp = std::max(worst_cp, off);
+      if (ps.sets()[i] == fluid) ++followers, near += off <= H ? 1 : 0;
+    }
+    const double share = double(near) / followers;
+    std::printf("t %.1f s: %d fluid particles, %.1f %% within H of the skin; control particles at most %.4f m outside; "
+                "fastest %.2f m/s\n", t, followers, 100.0 * share, worst_cp, fastest);
+    EXPECT_LE(worst_cp, 0.5 * coarse) << "t = " << t;
+    EXPECT_GE(share, 0.9) << "t = " << t;
+    EXPECT_LT(fastest, 10.0) << "t = " << t;
+  }
+  std::printf("%lld steps, %.2f ms per step\n", (long long)sim.steps(), 1e3 * sim.stepping_seconds() / double(sim.steps()));
 }

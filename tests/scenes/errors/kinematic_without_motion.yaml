@@ -1,4 +1,4 @@
-# expect: kinematic_without_motion.yaml:9:16: error: a kinematic motion needs an 'angle' or an 'offset' (expressions in t)
+# expect: kinematic_without_motion.yaml:9:16: error: a kinematic motion needs an 'angle' or an 'offset' (expressions in t), or 'skin: true'
 scene:
   dimensions: 3
   end: 1

@@ -1,4 +1,4 @@
-# expect: shape_both_box_and_sphere.yaml:8:12: error: a shape needs exactly one of 'box', 'sphere', 'sheet' or 'tube'
+# expect: shape_both_box_and_sphere.yaml:8:12: error: a shape needs exactly one of 'box', 'sphere', 'sheet', 'tube' or 'gltf'
 scene:
   dimensions: 2
   end: 1

@@ -1,4 +1,4 @@
-# expect: shape_neither_box_nor_sphere.yaml:9:7: error: a shape needs exactly one of 'box', 'sphere', 'sheet' or 'tube'
+# expect: shape_neither_box_nor_sphere.yaml:9:7: error: a shape needs exactly one of 'box', 'sphere', 'sheet', 'tube' or 'gltf'
 scene:
   dimensions: 2
   end: 1

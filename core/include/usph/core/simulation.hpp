@@ -82,6 +82,7 @@ struct ParticleSet {
   };
   std::vector<Use> uses;
   int32_t count = 0;
+  int64_t first_id = -1;  // the global id of its first particle given to add_particles (-1: none yet)
   bool grows = false;  // an emitter adds particles to it: it counts as populated before it has any
   bool populated() const { return count > 0 || grows; }
 };
@@ -140,6 +141,10 @@ class Simulation {
   // forces do not move them, yet they take part in every pair sum. motion(t, R, T) fills R (3x3, row-major) and T.
   // Before setup.
   void set_kinematic(int set, std::array<double, 3> center, std::function<void(double, double*, double*)> motion);
+  // A deforming kinematic motion (a skinned character): particle k of `set` (the k-th given to add_particles for
+  // it) goes where positions(t, out) puts out[k], with that motion's velocity; `set`'s particles must come from one
+  // add_particles call. positions may be called from any thread, never concurrently. Before setup.
+  void set_kinematic_points(int set, std::function<void(double, std::vector<std::array<double, 3>>&)> positions);
   // Adds an emitter (its set is marked as growing). Before setup.
   void add_emitter(EmitterSpec emitter);
   // The pinned particles of `set` go free at the first step that starts at or after `time` (s).
@@ -266,11 +271,13 @@ class Simulation {
   struct Kinematic {
     int set;
     std::array<double, 3> center;
-    std::function<void(double, double*, double*)> motion;
+    std::function<void(double, double*, double*)> motion;                 // rigid, or:
+    std::function<void(double, std::vector<std::array<double, 3>>&)> points;  // per particle
   };
   std::vector<Kinematic> kinematics_;
   ChannelId kinematic_origin_ = -1;
   void apply_kinematics(double t);
+  void apply_point_motion(const Kinematic& k, double t);
   struct Emitter;
   std::vector<Emitter> emitters_;
   double emitted_until_ = 0.0;  // time up to which emission is accounted for
