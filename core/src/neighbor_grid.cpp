@@ -62,10 +62,11 @@ namespace {
 
 // The distance sweep, in the widest vector form the CPU has (picked once at load time; the core is built for
 // baseline x86-64). Each sets bit e of hits[e / 64] when candidate e lies closer than sqrt(h2) to (xi, yi, zi);
-// the arrays hold words * 64 entries, padding at 1e300 (never a hit).
+// the arrays hold words * 64 entries, padding at 1e300 (never a hit). Z = false (2D) carries no z lane.
 using SweepFn = void (*)(double, double, double, double, const double*, const double*, const double*, int32_t,
                          uint64_t*);
 
+template <bool Z>
 void sweep_portable(double xi, double yi, double zi, double h2, const double* cx, const double* cy, const double* cz,
                     int32_t words, uint64_t* hits) {
   for (int32_t w = 0; w < words; ++w) {
@@ -76,13 +77,16 @@ void sweep_portable(double xi, double yi, double zi, double h2, const double* cx
     for (int k = 0; k < 64; k += 2) {
       const __m128d dx = _mm_sub_pd(vx, _mm_loadu_pd(cx + base + k));
       const __m128d dy = _mm_sub_pd(vy, _mm_loadu_pd(cy + base + k));
-      const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(cz + base + k));
-      const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+      __m128d d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+      if constexpr (Z) {
+        const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(cz + base + k));
+        d2 = _mm_add_pd(d2, _mm_mul_pd(dz, dz));
+      }
       bits |= uint64_t(_mm_movemask_pd(_mm_cmplt_pd(d2, vh))) << k;
     }
 #else
     for (int k = 0; k < 64; ++k) {
-      const double dx = xi - cx[base + k], dy = yi - cy[base + k], dz = zi - cz[base + k];
+      const double dx = xi - cx[base + k], dy = yi - cy[base + k], dz = Z ? zi - cz[base + k] : 0.0;
       bits |= uint64_t(dx * dx + dy * dy + dz * dz < h2) << k;
     }
 #endif
@@ -91,6 +95,7 @@ void sweep_portable(double xi, double yi, double zi, double h2, const double* cx
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
+template <bool Z>
 [[gnu::target("avx2")]] void sweep_avx2(double xi, double yi, double zi, double h2, const double* cx,
                                         const double* cy, const double* cz, int32_t words, uint64_t* hits) {
   const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi), vh = _mm256_set1_pd(h2);
@@ -100,14 +105,18 @@ void sweep_portable(double xi, double yi, double zi, double h2, const double* cx
     for (int k = 0; k < 64; k += 4) {
       const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(cx + base + k));
       const __m256d dy = _mm256_sub_pd(vy, _mm256_loadu_pd(cy + base + k));
-      const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(cz + base + k));
-      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+      __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      if constexpr (Z) {
+        const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(cz + base + k));
+        d2 = _mm256_add_pd(d2, _mm256_mul_pd(dz, dz));
+      }
       bits |= uint64_t(_mm256_movemask_pd(_mm256_cmp_pd(d2, vh, _CMP_LT_OQ))) << k;
     }
     hits[w] = bits;
   }
 }
 
+template <bool Z>
 [[gnu::target("avx512f")]] void sweep_avx512(double xi, double yi, double zi, double h2, const double* cx,
                                              const double* cy, const double* cz, int32_t words, uint64_t* hits) {
   const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi), vh = _mm512_set1_pd(h2);
@@ -117,8 +126,11 @@ void sweep_portable(double xi, double yi, double zi, double h2, const double* cx
     for (int k = 0; k < 64; k += 8) {
       const __m512d dx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + base + k));
       const __m512d dy = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + base + k));
-      const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + base + k));
-      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+      __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      if constexpr (Z) {
+        const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + base + k));
+        d2 = _mm512_add_pd(d2, _mm512_mul_pd(dz, dz));
+      }
       bits |= uint64_t(_mm512_cmp_pd_mask(d2, vh, _CMP_LT_OQ)) << k;
     }
     hits[w] = bits;
@@ -126,23 +138,20 @@ void sweep_portable(double xi, double yi, double zi, double h2, const double* cx
 }
 #endif
 
+template <bool Z>
 SweepFn pick_sweep() {
 #if defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return sweep_avx512;
-  if (__builtin_cpu_supports("avx2")) return sweep_avx2;
+  if (__builtin_cpu_supports("avx512f")) return sweep_avx512<Z>;
+  if (__builtin_cpu_supports("avx2")) return sweep_avx2<Z>;
 #endif
-  return sweep_portable;
+  return sweep_portable<Z>;
 }
 
-const SweepFn sweep_best = pick_sweep();
+const SweepFn sweep_3d = pick_sweep<true>();
+const SweepFn sweep_2d = pick_sweep<false>();
 
 }  // namespace
-
-void sweep_candidates(double xi, double yi, double zi, double h2, const double* cx, const double* cy,
-                      const double* cz, int32_t words, uint64_t* hits) {
-  sweep_best(xi, yi, zi, h2, cx, cy, cz, words, hits);
-}
 
 uint64_t morton2(uint64_t x, uint64_t y) { return spread2(x) | (spread2(y) << 1); }
 uint64_t morton3(uint64_t x, uint64_t y, uint64_t z) { return spread3(x) | (spread3(y) << 1) | (spread3(z) << 2); }
@@ -237,9 +246,43 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
 
 int64_t NeighborGrid::max_cells(int dimensions) { return dimensions == 3 ? max_cells_3d : max_cells_2d; }
 
+bool NeighborGrid::merge_movers(int32_t n, std::vector<int32_t>& new_to_old) {
+  // The particles whose key is the one they had at the last sort (the store was permuted by it since) are still
+  // in key order; only the others (movers) need sorting, then one merge by (key, index) gives exactly the stable
+  // sort's order. Verified, not assumed: out-of-order stayers (a restored or regrown store) fall back.
+  if (sorted_keys_.size() != size_t(n)) return false;
+  std::vector<int32_t>& stay = index_scratch_;
+  std::vector<int32_t>& moved = mover_scratch_;
+  stay.clear(), moved.clear();
+  uint64_t last = 0;
+  for (int32_t i = 0; i < n; ++i) {
+    const uint64_t k = keys_[size_t(i)];
+    if (k != sorted_keys_[size_t(i)]) {
+      moved.push_back(i);
+      continue;
+    }
+    if (k < last) return false;
+    last = k;
+    stay.push_back(i);
+  }
+  if (moved.size() > size_t(n) / 8) return false;
+  std::sort(moved.begin(), moved.end(), [&](int32_t a, int32_t b) {
+    return keys_[size_t(a)] != keys_[size_t(b)] ? keys_[size_t(a)] < keys_[size_t(b)] : a < b;
+  });
+  auto before = [&](int32_t a, int32_t b) {
+    return keys_[size_t(a)] != keys_[size_t(b)] ? keys_[size_t(a)] < keys_[size_t(b)] : a < b;
+  };
+  std::merge(stay.begin(), stay.end(), moved.begin(), moved.end(), new_to_old.begin(), before);
+  for (int32_t i = 0; i < n; ++i) sorted_keys_[size_t(i)] = keys_[size_t(new_to_old[size_t(i)])];
+  identity_ = moved.empty();
+  return true;
+}
+
 void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t>& new_to_old) {
   compute_keys(x, n);
   new_to_old.resize(size_t(n));
+  if (merge_movers(n, new_to_old)) return;
+  identity_ = false;
   for (int32_t i = 0; i < n; ++i) new_to_old[size_t(i)] = i;
   uint64_t max_key = 0;
   for (uint64_t k : keys_) max_key = std::max(max_key, k);
@@ -359,6 +402,8 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
       if (!mask.allowed(a, b)) row_all[size_t(a)] = 0;
   const uint8_t* allow = mask.data();
   counts_.assign(size_t(n) + 1, 0);
+  const bool three_d = settings_.dimensions == 3;
+  const SweepFn sweep = three_d ? sweep_3d : sweep_2d;
 
   // Per-thread candidate buffers: the cell's candidates gathered once into contiguous arrays (periodic shifts
   // applied), so each particle's distance loop is a vectorisable sweep.
@@ -392,7 +437,7 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
       for (int32_t j = cr.begin; j < cr.end; ++j, ++t) {
         cand.x[size_t(t)] = x[0][j] + cr.shift[0];
         cand.y[size_t(t)] = x[1][j] + cr.shift[1];
-        cand.z[size_t(t)] = x[2][j] + cr.shift[2];
+        if (three_d) cand.z[size_t(t)] = x[2][j] + cr.shift[2];
         cand.j[size_t(t)] = j;
       }
     }
@@ -407,7 +452,7 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
       const int32_t si = set_index[i];
       if (!mask.row_active(si)) continue;
-      sweep_candidates(x[0][i], x[1][i], x[2][i], h2, cx, cy, cz, words, hits);
+      sweep(x[0][i], x[1][i], x[2][i], h2, cx, cy, cz, words, hits);
       // Visit only the hits (about 1 candidate in 8), word by word.
       int32_t k = 0;
       for (int32_t w = 0; w < words; ++w)

@@ -173,13 +173,20 @@ void Simulation::sort_and_build(bool setup) {
       stop(e.what(), -1);
     }
   }
-  store_.permute(permutation_);
+  const auto t1 = clock_type::now();
+  if (!grid_->last_sort_identity()) store_.permute(permutation_);
+  const auto t2 = clock_type::now();
   const double* xs[3] = {store_.x(0), store_.x(1), store_.x(2)};
   grid_->build(xs, store_.sets(), setup ? setup_mask_ : mask_, n);
+  const auto t3 = clock_type::now();
   if (!setup)
     for (auto& cp : calls_)
       if (cp->wide_support > 0.0)
         grid_->build_wide(xs, store_.sets(), cp->wide_mask, n, cp->wide_support, cp->wide_offsets, cp->wide_neighbors);
+  neighbor_parts_.sort += std::chrono::duration<double>(t1 - t0).count();
+  neighbor_parts_.permute += std::chrono::duration<double>(t2 - t1).count();
+  neighbor_parts_.lists += std::chrono::duration<double>(t3 - t2).count();
+  neighbor_parts_.wide += seconds_since(t3);
   neighbor_seconds_ += seconds_since(t0);
 }
 

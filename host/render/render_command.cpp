@@ -98,15 +98,24 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   for (size_t k = 0; k < series.size(); ++k)
     if (!frame || size_t(*frame) == k) todo.push_back(k);
 
-  std::vector<uint8_t> is_boundary;
+  std::vector<uint8_t> is_boundary, hidden(info.sets.size(), 0);
   for (const auto& s : info.sets) is_boundary.push_back(s.boundary ? 1 : 0);
+  for (const std::string& name : o.hide) {
+    std::string names;
+    bool found = false;
+    for (size_t k = 0; k < info.sets.size(); ++k) {
+      names += (k ? ", " : "") + info.sets[k].name;
+      if (info.sets[k].name == name) hidden[k] = 1, found = true;
+    }
+    if (!found) throw std::runtime_error("--hide " + name + ": the run has no set of that name (its sets: " + names + ")");
+  }
   // auto: 2D draws every wall; 3D draws the walls the camera sees from inside (a cutaway).
   const bool show_boundary = o.boundary != "hide";
   const bool cutaway = o.boundary == "auto" && info.dimensions == 3;
   auto drawn = [&](const Frame& f, int64_t i) {
     const FrameArray* set = f.find("set_index");
     const int s = set ? int(set->values[size_t(i)]) : 0;
-    return !(s >= 0 && size_t(s) < is_boundary.size() && is_boundary[size_t(s)]);
+    return !(s >= 0 && size_t(s) < is_boundary.size() && (is_boundary[size_t(s)] || hidden[size_t(s)]));
   };
   // The colour quantity of frame k; a frame without it ends the command with the arrays it has.
   auto values_of = [&](const Frame& f, size_t k) {
@@ -121,7 +130,11 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   const Frame first = read_frame(series.front().file);
   Bounds b = bounds_of(first, [](int64_t) { return true; });
   if (first.count == 0) b.lo = b.hi = {0, 0, 0};
-  const Bounds walls = bounds_of(first, [&](int64_t i) { return !drawn(first, i); });
+  const FrameArray* first_sets = first.find("set_index");
+  const Bounds walls = bounds_of(first, [&](int64_t i) {
+    const int s = first_sets ? int(first_sets->values[size_t(i)]) : 0;
+    return s >= 0 && size_t(s) < is_boundary.size() && is_boundary[size_t(s)];
+  });
   const int pw = plot_width(o.width);
   const Camera cam = info.camera.given
                          ? scene_camera(info.camera.projection == "orthographic", info.camera.position, info.camera.target,
@@ -147,7 +160,7 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   SplatOptions so;
   so.width = o.width, so.height = o.height, so.radius = o.radius, so.spacing = info.spacing;
   so.dimensions = info.dimensions, so.show_boundary = show_boundary, so.set_is_boundary = is_boundary;
-  so.cutaway = cutaway, so.walls = walls;
+  so.cutaway = cutaway, so.walls = walls, so.set_hidden = hidden;
   so.quantity_label = label_of(o.colour), so.lo = lo, so.hi = hi;
   for (size_t k : todo) {
     const Frame f = k == 0 ? first : read_frame(series[k].file);

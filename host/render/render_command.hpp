@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace usph::render {
 
@@ -15,6 +16,7 @@ struct RenderOptions {
   int width = 960, height = 540;
   std::optional<int> frame;          // one frame by index (negative: from the end, -1 the last); all when empty
   std::string boundary = "auto";     // show | hide | auto (2D: shown; 3D: the walls seen from inside)
+  std::vector<std::string> hide;     // sets not drawn (e.g. control particles inside the fluid they hold)
   double radius = 0.75;              // particle radius in spacings (0.75 covers a lattice seen face-on)
   std::optional<std::pair<double, double>> range;  // colour range; default: over the frames drawn
   bool movie = false;

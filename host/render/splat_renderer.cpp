@@ -153,6 +153,7 @@ Image splat(const Frame& f, const std::vector<double>& values, const Camera& cam
     const int s = set ? int(set->values[size_t(i)]) : 0;
     const bool is_boundary = s >= 0 && size_t(s) < o.set_is_boundary.size() && o.set_is_boundary[size_t(s)];
     if (is_boundary && !o.show_boundary) continue;
+    if (s >= 0 && size_t(s) < o.set_hidden.size() && o.set_hidden[size_t(s)]) continue;
     const V3 p = {f.position[size_t(i) * 3], f.position[size_t(i) * 3 + 1], f.position[size_t(i) * 3 + 2]};
     if (is_boundary && o.cutaway && !faces_away(p, o.walls, cam)) continue;
     const V3 q = cam.project(p);

@@ -52,6 +52,7 @@ struct SplatOptions {
   bool cutaway = false;
   Bounds walls;
   std::vector<uint8_t> set_is_boundary;  // by set_index
+  std::vector<uint8_t> set_hidden;       // by set_index: not drawn
   std::string quantity_label;    // colour bar title, e.g. "velocity m/s"
   double lo = 0.0, hi = 1.0;     // colour range
   double time = 0.0;

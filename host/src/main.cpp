@@ -463,6 +463,7 @@ int main(int argc, char** argv) {
   rend->add_option("--frame", ro.frame, "draw only this frame index (negative counts from the end: -1 is the last)");
   rend->add_option("--boundary", ro.boundary, "show, hide or auto (2D: every wall; 3D: the walls seen from inside, a cutaway)")
       ->check(CLI::IsMember({"show", "hide", "auto"}));
+  rend->add_option("--hide", ro.hide, "a set not to draw (repeatable), e.g. control particles inside a fluid")->allow_extra_args(false);
   rend->add_option("--radius", ro.radius, "particle radius in spacings (default 0.75, which covers a lattice seen face-on)")->check(CLI::Range(0.1, 4.0));
   rend->add_option("--range", range, "colour range LO:HI (default: the frames' own range; weights 0:1)");
   rend->add_flag("--movie", ro.movie, "join the frames into movie.mp4 with ffmpeg");

@@ -1,7 +1,9 @@
 // Speed benchmark: the 3D dam break (a water cube in a tank 4 x 3 x 1.5 cube sides, one boundary layer) at
 // several sizes and thread counts. Prints particles, steps, seconds per step, microseconds per fluid particle
 // per step, and ns per particle-neighbor interaction per core for the density and force passes:
-//   ns = pass wall time x threads / (steps x fluid particles x mean neighbors).
+//   ns = pass wall time x threads / (steps x fluid particles x mean neighbors);
+// then the neighbor stage's share of the step and its parts (key sort, store permutation, list build), and the
+// process's peak resident set per fluid particle so far (run the largest size alone for its own figure).
 // Usage: bench_dambreak3d [--sizes 30000,100000,300000] [--steps 30] [--threads 1,2]
 #include <cmath>
 #include <cstdio>
@@ -9,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include <tbb/global_control.h>
 
@@ -62,6 +66,7 @@ void run(usph::host::PluginLoader& loader, int fluid_target, int steps, int thre
   // Warm up (first sort from the canonical order, caches), then time whole steps.
   sim.advance_to(3e-4);
   const double t_stage0 = sim.stepping_seconds(), t_n0 = sim.neighbor_seconds();
+  const auto parts0 = sim.neighbor_parts();
   const double t_d0 = sim.stage_seconds(USPH_STAGE_DENSITY), t_f0 = sim.stage_seconds(USPH_STAGE_FORCES);
   const int64_t s0 = sim.steps();
   while (sim.steps() - s0 < steps) sim.advance_to(sim.time() + sim.last_dt());
@@ -73,8 +78,16 @@ void run(usph::host::PluginLoader& loader, int fluid_target, int steps, int thre
   const double ns_density = 1e9 * (sim.stage_seconds(USPH_STAGE_DENSITY) - t_d0) / k * threads / interactions;
   const double ns_forces = 1e9 * (sim.stage_seconds(USPH_STAGE_FORCES) - t_f0) / k * threads / interactions;
   const double neighbor_share = (sim.neighbor_seconds() - t_n0) / k / step_s;
-  std::printf("%8d %9d %7d %5.0f %10.4f %10.3f %6.1f %10.2f %10.2f %8.0f %%\n", fluid_n, sim.particles().size(), threads,
-              k, step_s, 1e6 * step_s / fluid_n, nb, ns_density, ns_forces, 100 * neighbor_share);
+  const auto& parts = sim.neighbor_parts();
+  // Shares of the step: the neighbor stage's key sort, permutation of the store and list build.
+  const double sort_share = (parts.sort - parts0.sort) / k / step_s, perm_share = (parts.permute - parts0.permute) / k / step_s;
+  const double list_share = (parts.lists - parts0.lists) / k / step_s;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double peak_bytes = double(ru.ru_maxrss) * 1024.0;  // Linux: kilobytes; the process's peak so far
+  std::printf("%8d %9d %7d %5.0f %10.4f %10.3f %6.1f %10.2f %10.2f %8.0f %% %5.0f %% %5.0f %% %5.0f %% %8.0f\n", fluid_n,
+              sim.particles().size(), threads, k, step_s, 1e6 * step_s / fluid_n, nb, ns_density, ns_forces,
+              100 * neighbor_share, 100 * sort_share, 100 * perm_share, 100 * list_share, peak_bytes / fluid_n);
   std::fflush(stdout);
 }
 
@@ -102,8 +115,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   std::printf("3D dam break, WCSPH (usph fluid), d = 0.02 m, cubic spline H = 0.04 m, viscosity 0.01 m^2/s\n");
-  std::printf("%8s %9s %7s %5s %10s %10s %6s %10s %10s %9s\n", "fluid", "particles", "threads", "steps", "s/step",
-              "us/fl/step", "nbrs", "ns/int den", "ns/int frc", "nbr share");
+  std::printf("%8s %9s %7s %5s %10s %10s %6s %10s %10s %9s %7s %7s %7s %8s\n", "fluid", "particles", "threads", "steps",
+              "s/step", "us/fl/step", "nbrs", "ns/int den", "ns/int frc", "nbr share", "sort", "permute", "lists",
+              "peak B/fl");
   for (double n : sizes)
     for (double t : threads) run(loader, int(n), steps, int(t));
   return 0;

@@ -169,4 +169,24 @@ TEST(Render, MovieWithFfmpegHasEveryFrameAtTheRunsFrameRate) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+
+// --hide leaves a set out of the picture (the ball's only set: nothing but background and text remains), and an
+// unknown set name is an error listing the run's sets.
+TEST(Render, HiddenSetIsNotDrawnAndAnUnknownOneIsNamed) {
+  TempDir run;
+  auto r = usph("run " + q(test_dir / "render_ball_3d.yaml") + " --quiet --out " + q(run.path()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = usph("render " + q(run.path()) + " --frame 1 --size 640x480 --hide ball");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Image img = read_png(run.path() / "render" / "render_00001.png");
+  long drawn = 0;
+  for (int y = 60; y < img.height; ++y)
+    for (int x = 0; x < plot_width(img.width); ++x) drawn += img.at(x, y) != background && img.at(x, y) != text_colour;
+  EXPECT_EQ(drawn, 0);
+  r = usph("render " + q(run.path()) + " --hide balls");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("usph: error: --hide balls: the run has no set of that name (its sets: ball)"), std::string::npos)
+      << r.output;
+}
+
 }  // namespace

@@ -187,3 +187,38 @@ TEST(NeighborGrid, SortOrdersParticlesByMortonKeyStably) {
   grid.sort(xs, 4, perm);
   EXPECT_EQ(perm, (std::vector<int32_t>{1, 0, 2, 3}));
 }
+
+// The sort's fast path (few particles changed cell since the last sort: sort the movers, merge) must give exactly
+// the full stable radix sort's permutation, also when most particles move (it falls back) or none do (identity).
+TEST(NeighborGrid, ResortAfterSmallMovesEqualsAFullSort) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0), jiggle(-0.02, 0.02);
+  for (double share : {0.0, 0.05, 0.5}) {
+    GridSettings gs;
+    gs.support = 0.05;
+    const int32_t n = 5000;
+    std::vector<double> x(n), y(n), z(n);
+    for (int32_t i = 0; i < n; ++i) x[size_t(i)] = u(rng), y[size_t(i)] = u(rng), z[size_t(i)] = u(rng);
+    // The walls' corners pin the bounding box (as static boundaries do), so keys stay comparable between sorts.
+    x[0] = y[0] = z[0] = 0.0, x[1] = y[1] = z[1] = 1.0;
+    NeighborGrid warm(gs);
+    std::vector<int32_t> perm;
+    const double* xs[3] = {x.data(), y.data(), z.data()};
+    warm.sort(xs, n, perm);
+    auto apply = [&](std::vector<double>& v) {
+      std::vector<double> out(v.size());
+      for (size_t i = 0; i < v.size(); ++i) out[i] = v[size_t(perm[i])];
+      v.swap(out);
+    };
+    apply(x), apply(y), apply(z);
+    for (int32_t i = 0; i < n; ++i)
+      if (u(rng) < share && x[size_t(i)] > 0.0 && x[size_t(i)] < 1.0) x[size_t(i)] += jiggle(rng), y[size_t(i)] += jiggle(rng);
+    const double* moved[3] = {x.data(), y.data(), z.data()};
+    std::vector<int32_t> fast, full;
+    warm.sort(moved, n, fast);
+    NeighborGrid fresh(gs);
+    fresh.sort(moved, n, full);
+    EXPECT_EQ(fast, full) << "share moved " << share;
+    EXPECT_EQ(warm.last_sort_identity(), share == 0.0) << "share moved " << share;
+  }
+}

@@ -55,6 +55,8 @@ class NeighborGrid {
   // Computes cell keys and the stable permutation new_to_old that sorts particles by key. Throws
   // std::runtime_error when the particles spread over more cells than a 64-bit Morton key can address.
   void sort(const double* const x[3], int32_t n, std::vector<int32_t>& new_to_old);
+  // Whether the last sort left every particle where it was (new_to_old is the identity).
+  bool last_sort_identity() const { return identity_; }
   // Builds the CSR lists for positions already in sorted order (after the permutation was applied).
   void build(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n);
 
@@ -90,7 +92,10 @@ class NeighborGrid {
   std::array<double, 3> origin_{};
   std::array<int64_t, 3> extent_{};  // cells per axis over the current bounding box
   std::vector<uint64_t> keys_, sorted_keys_, key_scratch_;
-  std::vector<int32_t> index_scratch_;
+  std::vector<int32_t> index_scratch_, mover_scratch_;
+  bool identity_ = false;
+  // sort()'s fast path when few particles changed cell since the last sort (false: do the full radix sort).
+  bool merge_movers(int32_t n, std::vector<int32_t>& new_to_old);
   std::vector<uint64_t> cell_keys_;   // unique sorted keys
   std::vector<int32_t> cell_start_;   // cell_keys_.size() + 1 particle offsets
   std::vector<int32_t> cell_table_;   // linear cell coordinate -> occupied cell index, or -1

@@ -194,6 +194,12 @@ class Simulation {
   DtLimit last_limit() const { return last_limit_; }
   double stepping_seconds() const { return stepping_seconds_; }
   double neighbor_seconds() const { return neighbor_seconds_; }
+  // The neighbor stage's parts since setup (s): the grid's key sort, the store's permutation, the lists' build and
+  // the wide lists (not carried by checkpoints; for benchmarks).
+  struct NeighborParts {
+    double sort = 0.0, permute = 0.0, lists = 0.0, wide = 0.0;
+  };
+  const NeighborParts& neighbor_parts() const { return neighbor_parts_; }
   double stage_seconds(uint32_t stage) const { return stage_seconds_[stage]; }
   const SimulationSettings& settings() const { return settings_; }
   double support() const { return settings_.spacing * settings_.support_factor; }
@@ -286,6 +292,7 @@ class Simulation {
   DtLimit last_limit_ = DtLimit::scene_max;
   double stepping_seconds_ = 0.0;
   double neighbor_seconds_ = 0.0;
+  NeighborParts neighbor_parts_;
   double stage_seconds_[USPH_STAGE_COUNT] = {};
   int64_t next_global_id_ = 0;
   std::function<void(int, const std::string&)> log_;
