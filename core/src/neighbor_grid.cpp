@@ -523,30 +523,57 @@ void NeighborGrid::build_wide(const double* const x[3], const int32_t* set_index
   std::vector<int32_t> counts(size_t(n) + 1, 0);
   const size_t span = size_t(2 * reach + 1);
   const size_t max_ranges = span * span * (dims == 3 ? span : 1);
-  tbb::enumerable_thread_specific<std::vector<CellRange>> range_buffers;
+  // Only particles of sets some row set may list are candidates (boundaries never are): gathered once per cell,
+  // then each row particle's distances in one vector sweep, the mask checked on the hits alone.
+  const int sets = mask.sets();
+  std::vector<uint8_t> column(size_t(sets), 0);
+  for (int a = 0; a < sets; ++a)
+    for (int b = 0; b < sets; ++b)
+      if (mask.row_active(a) && mask.allowed(a, b)) column[size_t(b)] = 1;
+  const bool three_d = dims == 3;
+  const SweepFn sweep = three_d ? sweep_3d : sweep_2d;
+  struct Scratch {
+    std::vector<CellRange> ranges;
+    std::vector<double> x, y, z;
+    std::vector<int32_t> j;
+    std::vector<uint64_t> hits;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, cells, 16), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<CellRange>& ranges = range_buffers.local();
-    ranges.resize(max_ranges);
+    Scratch& sc = scratch.local();
+    sc.ranges.resize(max_ranges);
     for (size_t ci = r.begin(); ci < r.end(); ++ci) {
       std::vector<int32_t>& buf = wide_buffers_[ci];
       buf.clear();
       bool any_row = false;
       for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !any_row; ++i) any_row = mask.row_active(set_index[i]);
       if (!any_row) continue;
-      const int nr = gather_ranges(ci, ranges.data(), reach);
+      const int nr = gather_ranges(ci, sc.ranges.data(), reach);
+      // Cells in particle order (each appears once: a periodic axis holds at least 2 reach + 1 cells), so every
+      // particle's hits come out in particle order without a sort.
+      std::sort(sc.ranges.begin(), sc.ranges.begin() + nr, [](const CellRange& a, const CellRange& b) { return a.begin < b.begin; });
+      sc.x.clear(), sc.y.clear(), sc.z.clear(), sc.j.clear();
+      for (int k = 0; k < nr; ++k) {
+        const CellRange& cr = sc.ranges[size_t(k)];
+        for (int32_t j = cr.begin; j < cr.end; ++j)
+          if (column[size_t(set_index[j])]) {
+            sc.x.push_back(x[0][j] + cr.shift[0]), sc.y.push_back(x[1][j] + cr.shift[1]);
+            sc.z.push_back(three_d ? x[2][j] + cr.shift[2] : 0.0), sc.j.push_back(j);
+          }
+      }
+      const int32_t total = int32_t(sc.j.size()), words = (total + 63) / 64;
+      sc.x.resize(size_t(words) * 64, 1e300), sc.y.resize(size_t(words) * 64, 1e300), sc.z.resize(size_t(words) * 64, 1e300);
+      sc.hits.resize(size_t(words));
       for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
         const int32_t si = set_index[i];
         if (!mask.row_active(si)) continue;
         const size_t before = buf.size();
-        for (int k = 0; k < nr; ++k)
-          for (int32_t j = ranges[size_t(k)].begin; j < ranges[size_t(k)].end; ++j) {
-            if (j == i || !mask.allowed(si, set_index[j])) continue;
-            const double dx = x[0][j] + ranges[size_t(k)].shift[0] - x[0][i], dy = x[1][j] + ranges[size_t(k)].shift[1] - x[1][i],
-                         dz = x[2][j] + ranges[size_t(k)].shift[2] - x[2][i];
-            if (dx * dx + dy * dy + dz * dz < r2) buf.push_back(j);
+        sweep(x[0][i], x[1][i], x[2][i], r2, sc.x.data(), sc.y.data(), sc.z.data(), words, sc.hits.data());
+        for (int32_t w = 0; w < words; ++w)
+          for (uint64_t m = sc.hits[size_t(w)]; m; m &= m - 1) {
+            const int32_t j = sc.j[size_t(w * 64 + __builtin_ctzll(m))];
+            if (j != i && mask.allowed(si, set_index[j])) buf.push_back(j);
           }
-        // Ranges come in cell order, not particle order: sort each list for an order that does not depend on them.
-        std::sort(buf.begin() + std::ptrdiff_t(before), buf.end());
         counts[size_t(i) + 1] = int32_t(buf.size() - before);
       }
     }

@@ -259,7 +259,11 @@ void print_summary(const core::Simulation& sim, const host::MeshWriter& meshes, 
                                                   "forces", "clusters", "solve", "integrate", "end"};
     std::printf("usph: per step:");
     const double n = double(sim.steps());
-    std::printf(" neighbors %.3f ms", 1e3 * sim.neighbor_seconds() / n);
+    const auto& parts = sim.neighbor_parts();
+    std::printf(" neighbors %.3f ms (sort %.3f, permute %.3f, lists %.3f", 1e3 * sim.neighbor_seconds() / n,
+                1e3 * parts.sort / n, 1e3 * parts.permute / n, 1e3 * parts.lists / n);
+    if (parts.wide > 0.0) std::printf(", wide lists %.3f", 1e3 * parts.wide / n);
+    std::printf(")");
     for (uint32_t st = USPH_STAGE_BEGIN; st < USPH_STAGE_COUNT; ++st)
       if (sim.stage_seconds(st) > 0.0) std::printf(", %s %.3f ms", names[st], 1e3 * sim.stage_seconds(st) / n);
     std::printf("; mean neighbors %.1f\n", sim.mean_neighbors());
