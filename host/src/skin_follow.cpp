@@ -75,10 +75,6 @@ void SkinFollow::record(const core::Simulation& sim) {
   write_file_atomically(file(), kHeader + rows_);
 }
 
-}  // namespace usph::host
-
-namespace usph::host {
-
 std::string SkinFollow::summary() const {
   std::istringstream in(rows_);
   std::string line;
