@@ -25,7 +25,7 @@ add_test(NAME validation_elastic_coarse COMMAND test_elastic --gtest_filter=-*Fi
 add_test(NAME validation_candle_coarse COMMAND test_candle)
 add_test(NAME validation_rigid_coarse COMMAND test_rigid --gtest_filter=-*Fine.*)
 add_test(NAME validation_sand_coarse COMMAND test_sand --gtest_filter=-*Fine.*)
-add_test(NAME validation_cloth COMMAND test_cloth)
+add_test(NAME validation_cloth COMMAND test_cloth --gtest_filter=-*Fine.*)
 add_test(NAME validation_emitter COMMAND test_emitter)
 add_test(NAME validation_control COMMAND test_control)
 set_tests_properties(validation_hydrostatic_coarse validation_dambreak_coarse validation_timeline_coarse
@@ -40,10 +40,11 @@ add_test(NAME validation_candle_fine COMMAND test_candle)
 add_test(NAME validation_rigid_fine COMMAND test_rigid --gtest_filter=*Fine.*)
 add_test(NAME validation_sand_fine COMMAND test_sand --gtest_filter=*Fine.*)
 add_test(NAME validation_ducky_fine COMMAND test_ducky)
+add_test(NAME validation_cloth_fine COMMAND test_cloth --gtest_filter=*Fine.*)
 add_test(NAME validation_dambreak_sensitivity COMMAND test_dambreak --gtest_filter=DamBreakFineSensitivity.*)
 set_tests_properties(validation_hydrostatic_fine validation_dambreak_fine validation_timeline_fine
   validation_dambreak_sensitivity validation_elastic_fine validation_candle_fine validation_rigid_fine
-  validation_sand_fine validation_ducky_fine PROPERTIES
+  validation_sand_fine validation_ducky_fine validation_cloth_fine PROPERTIES
   LABELS validation_fine
   ENVIRONMENT USPH_FINE=1 TIMEOUT 3600)
 add_test(NAME validation_dambreak_front_chart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dambreak_front_chart.py)

@@ -258,20 +258,26 @@ TEST(ClothScenes, HangingClothRunsCoarse) {
   EXPECT_LT(fastest, 10.0);
 }
 
-// examples/scenes/dress.yaml (the paper's figure 8) at a coarse spacing (3 cm) to 0.6 s: no blow-up; the waistband
-// turns with the body (its particles where the body's motion puts them); paint has been emitted onto the skirt and
-// at least 80 % of it is held within 2 H of a skirt particle.
-TEST(ClothScenes, DressRunsCoarse) {
+// examples/scenes/dress.yaml (the paper's figure 8) at a coarse spacing (3 cm) to time `end`: no blow-up; the
+// waistband turns with the body (its particles where the body's motion puts them); paint has been emitted onto the
+// skirt and at least 80 % of it is held within 2 H of a skirt particle; at most 2 % of it has been flung past the
+// floor's edge (it then falls on: the scene has no particle removal).
+static void check_dress(double end) {
   auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dress.yaml", 0.03);
   auto& sim = *run->sim;
   sim.setup();
-  sim.advance_to(0.6);
+  sim.advance_to(end);
   const auto& ps = sim.particles();
   const int skirt = validation::set_index(sim, "skirt"), paint = validation::set_index(sim, "paint");
   const double H = sim.support();
-  int held = 0, painted = 0;
+  int held = 0, painted = 0, fallen = 0;
   double fastest = 0.0;
   for (int32_t i = 0; i < ps.size(); ++i) {
+    // Paint flung past the floor's edge falls on for ever (nothing removes it): counted apart, not a blow-up.
+    if (ps.x(1)[i] < -0.1) {
+      ++fallen;
+      continue;
+    }
     fastest = std::max(fastest, std::hypot(ps.v(0)[i], ps.v(1)[i], ps.v(2)[i]));
     if (ps.sets()[i] != paint) continue;
     ++painted;
@@ -282,19 +288,25 @@ TEST(ClothScenes, DressRunsCoarse) {
       }
   }
   // The waistband's radius about the body's axis (x offset 0.05 sin(4 t)) stays the tube's 0.14 m.
-  const double cx = 0.05 * std::sin(4.0 * 0.6);
+  const double cx = 0.05 * std::sin(4.0 * end);
   double worst = 0.0;
   int band = 0;
   for (int32_t i = 0; i < ps.size(); ++i)
     if (ps.sets()[i] == skirt && ps.pins()[i] == 2)
       ++band, worst = std::max(worst, std::abs(std::hypot(ps.x(0)[i] - cx, ps.x(2)[i]) - 0.14));
-  std::printf("dress (d = 3 cm): %d particles, %lld steps to 0.6 s; %d paint particles, %d (%.0f %%) held within 2 H "
-              "of the skirt; waistband of %d particles off its circle by at most %.1e m; fastest particle %.2f m/s\n",
-              ps.size(), static_cast<long long>(sim.steps()), painted, held, 100.0 * held / std::max(1, painted), band,
-              worst, fastest);
+  std::printf("dress (d = 3 cm): %d particles, %lld steps to %g s; %d paint particles, %d (%.0f %%) held within 2 H "
+              "of the skirt; waistband of %d particles off its circle by at most %.1e m; fastest particle on the stage %.2f m/s; "
+              "%d fell past the floor's edge\n",
+              ps.size(), static_cast<long long>(sim.steps()), end, painted, held, 100.0 * held / std::max(1, painted), band,
+              worst, fastest, fallen);
   EXPECT_GT(painted, 100);
   EXPECT_GE(double(held), 0.8 * painted);
   EXPECT_GT(band, 10);
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(fastest, 10.0);
+  EXPECT_LE(fallen, painted / 50);
 }
+
+// In the default suite to 0.6 s; to the scene's end (3 s, 37,950 steps, about 2.5 minutes) under validation_fine.
+TEST(ClothScenes, DressRunsCoarse) { check_dress(0.6); }
+TEST(ClothScenesFine, DressRunsCoarseToItsEnd) { check_dress(3.0); }
