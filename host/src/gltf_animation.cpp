@@ -160,8 +160,13 @@ SkinnedMesh::SkinnedMesh(const std::filesystem::path& file, const std::string& a
         throw GltfError("mesh file '" + file.string() + "': joint '" + bone->mName.C_Str() + "' is not a node of the file");
       auto [jt, fresh] = joint_of_node.emplace(it->second, int(d.joint_node.size()));
       if (fresh) d.joint_node.push_back(it->second), d.inverse_bind.push_back(to_affine(bone->mOffsetMatrix));
-      for (unsigned k = 0; k < bone->mNumWeights; ++k)
-        w[bone->mWeights[k].mVertexId].emplace_back(double(bone->mWeights[k].mWeight), jt->second);
+      for (unsigned k = 0; k < bone->mNumWeights; ++k) {
+        const unsigned v = bone->mWeights[k].mVertexId;
+        if (v >= mesh->mNumVertices)
+          throw GltfError("mesh file '" + file.string() + "': joint '" + bone->mName.C_Str() + "' weights vertex " +
+                          std::to_string(v) + " of a mesh of " + std::to_string(mesh->mNumVertices));
+        w[v].emplace_back(double(bone->mWeights[k].mWeight), jt->second);
+      }
     }
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       std::array<int, 4> j;
