@@ -9,6 +9,14 @@ set_tests_properties(bench_dambreak3d_smoke PROPERTIES LABELS bench TIMEOUT 300)
 add_test(NAME bench_dambreak3d_full COMMAND bench_dambreak3d)
 set_tests_properties(bench_dambreak3d_full PROPERTIES LABELS bench_full TIMEOUT 3600)
 
+# Blending overhead: two instances of one plugin merged into one pass call against one instance (prints figures).
+add_executable(bench_blending bench_blending.cpp)
+target_link_libraries(bench_blending PRIVATE usph_host)
+target_compile_definitions(bench_blending PRIVATE USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}" USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_blending fluid gravity)
+add_test(NAME bench_blending_smoke COMMAND bench_blending --steps 5 --repeats 1)
+set_tests_properties(bench_blending_smoke PROPERTIES LABELS bench TIMEOUT 300)
+
 # Meshing cost per frame against the simulation of that frame (prints figures; asserts nothing about time).
 if(USPH_MESH)
   add_executable(bench_mesh bench_mesh.cpp)
