@@ -188,7 +188,7 @@ SkinnedMesh::SkinnedMesh(const std::filesystem::path& file, const std::string& a
 
 SkinnedMesh::~SkinnedMesh() = default;
 
-std::vector<std::array<double, 12>> SkinnedMesh::joint_matrices(double t, std::vector<Point3>* joint_positions) const {
+std::vector<std::array<double, 12>> SkinnedMesh::joint_matrices(double t) const {
   const Data& d = *data_;
   const double tc = duration_ > 0.0 ? t - duration_ * std::floor(t / duration_) : 0.0;
   std::vector<Eigen::Affine3d> global(d.nodes.size());
@@ -209,13 +209,6 @@ std::vector<std::array<double, 12>> SkinnedMesh::joint_matrices(double t, std::v
     global[n] = d.nodes[n].parent < 0 ? local : global[size_t(d.nodes[n].parent)] * local;
   }
   std::vector<std::array<double, 12>> out(d.joint_node.size());
-  if (joint_positions) {
-    joint_positions->clear();
-    for (int n : d.joint_node) {
-      const Eigen::Vector3d p = global[size_t(n)].translation();
-      joint_positions->push_back({p.x(), p.y(), p.z()});
-    }
-  }
   for (size_t j = 0; j < out.size(); ++j) {
     const Eigen::Affine3d m = global[size_t(d.joint_node[j])] * d.inverse_bind[j];
     for (int r = 0; r < 3; ++r)

@@ -65,7 +65,7 @@ class SkinnedMesh {
   double duration_ = 0.0;
   std::string animation_;
   // Per joint, G_b(t) B_b (row-major 3x4).
-  std::vector<std::array<double, 12>> joint_matrices(double t, std::vector<Point3>* joint_positions = nullptr) const;
+  std::vector<std::array<double, 12>> joint_matrices(double t) const;
 };
 
 // The generalized winding number of a closed (or nearly closed) triangle mesh about p: 1 inside, 0 outside

@@ -41,6 +41,14 @@ long count_colour(const Image& img, Rgb c) {
   return n;
 }
 
+// Pixels below the text lines, left of the colour bar, that are neither background nor text: what was drawn.
+long count_drawn(const Image& img) {
+  long n = 0;
+  for (int y = 60; y < img.height; ++y)
+    for (int x = 0; x < plot_width(img.width); ++x) n += img.at(x, y) != background && img.at(x, y) != text_colour;
+  return n;
+}
+
 TEST(Render, ColumnPictureHasTheRequestedSizeAndCoversTheColumnsArea) {
   TempDir run;
   auto r = usph("run " + q(test_dir / "render_column_2d.yaml") + " --quiet --out " + q(run.path()));
@@ -75,9 +83,7 @@ TEST(Render, BallThroughTheScenesOrthographicCameraIsADiscOfItsRadius) {
   ASSERT_EQ(img.width, 640);
   ASSERT_EQ(img.height, 480);
   // Shaded spheres: every pixel below the text lines that is neither background nor text is the ball.
-  long ball = 0;
-  for (int y = 60; y < img.height; ++y)
-    for (int x = 0; x < plot_width(img.width); ++x) ball += img.at(x, y) != background && img.at(x, y) != text_colour;
+  const long ball = count_drawn(img);
   const double pixels_per_metre = 480 / 1.0, R = 0.2;
   const double expected = std::numbers::pi * R * R * pixels_per_metre * pixels_per_metre;
   EXPECT_NEAR(double(ball) / expected, 1.0, 0.10) << ball << " pixels, expected " << expected;
@@ -179,10 +185,7 @@ TEST(Render, HiddenSetIsNotDrawnAndAnUnknownOneIsNamed) {
   r = usph("render " + q(run.path()) + " --frame 1 --size 640x480 --hide ball");
   ASSERT_EQ(r.status, 0) << r.output;
   const Image img = read_png(run.path() / "render" / "render_00001.png");
-  long drawn = 0;
-  for (int y = 60; y < img.height; ++y)
-    for (int x = 0; x < plot_width(img.width); ++x) drawn += img.at(x, y) != background && img.at(x, y) != text_colour;
-  EXPECT_EQ(drawn, 0);
+  EXPECT_EQ(count_drawn(img), 0);
   r = usph("render " + q(run.path()) + " --hide balls");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("usph: error: --hide balls: the run has no set of that name (its sets: ball)"), std::string::npos)
