@@ -411,10 +411,13 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     std::vector<double> x, y, z;  // padded with far-away entries to whole words of 64 candidates
     std::vector<int32_t> j, out;
     std::vector<uint64_t> hits;  // one bit per candidate
+    std::vector<double> fx, fy, fz;  // the candidates of the sets a masked row allows (same padding)
+    std::vector<int32_t> fj;
     void reserve(size_t n) {
       const size_t padded = (n + 63) / 64 * 64;
       if (x.size() >= padded) return;
       x.resize(padded), y.resize(padded), z.resize(padded), j.resize(padded), out.resize(padded);
+      fx.resize(padded), fy.resize(padded), fz.resize(padded), fj.resize(padded);
       hits.resize(padded / 64);
     }
   };
@@ -422,17 +425,48 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
   // Lists the neighbors of every particle of cell ci into buf. Hits are compacted branch-free (write every
   // candidate, advance only on a hit), since most candidates are rejected unpredictably.
   auto visit_cell = [&](size_t ci, std::vector<int32_t>& buf, Candidates& cand) {
-    // Cells holding only particles without lists (boundaries) need no neighbor lookup at all.
-    bool any_row = false;
-    for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !any_row; ++i) any_row = mask.row_active(set_index[i]);
+    // Cells holding only particles without lists (boundaries) need no neighbor lookup at all; a cell whose lists
+    // all belong to one masked set (a wall listed against the fluid: ABI 1.5 boundary_lists) gathers only the
+    // candidates that set may pair with, and none at all far from them.
+    bool any_row = false, mixed = false;
+    int32_t only_masked = -1;
+    for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !mixed; ++i) {
+      const int32_t si = set_index[i];
+      if (!mask.row_active(si)) continue;
+      any_row = true;
+      if (row_all[size_t(si)] || (only_masked >= 0 && only_masked != si)) mixed = true;
+      only_masked = si;
+    }
     if (!any_row) return;
     CellRange ranges[27];
     const int nr = gather_ranges(ci, ranges, 1);
     int32_t total = 0;
     for (int r = 0; r < nr; ++r) total += ranges[r].end - ranges[r].begin;
     cand.reserve(size_t(total));
+    int32_t filtered_for = -1, ftotal = 0;
+    auto pad_filtered = [&] {
+      for (int32_t e = ftotal; e < (ftotal + 63) / 64 * 64; ++e) cand.fx[size_t(e)] = cand.fy[size_t(e)] = cand.fz[size_t(e)] = 1e300;
+    };
+    if (!mixed) {
+      const uint8_t* allow_row = allow + size_t(only_masked) * size_t(sets);
+      for (int r = 0; r < nr; ++r) {
+        const CellRange& cr = ranges[r];
+        for (int32_t j = cr.begin; j < cr.end; ++j) {
+          if (!allow_row[set_index[j]]) continue;
+          cand.fx[size_t(ftotal)] = x[0][j] + cr.shift[0];
+          cand.fy[size_t(ftotal)] = x[1][j] + cr.shift[1];
+          cand.fz[size_t(ftotal)] = three_d ? x[2][j] + cr.shift[2] : 0.0;
+          cand.fj[size_t(ftotal)] = j;
+          ++ftotal;
+        }
+      }
+      if (ftotal == 0) return;
+      filtered_for = only_masked;
+      pad_filtered();
+      total = 0;  // the full candidate arrays are not built: every list here sweeps the filtered ones
+    }
     int32_t t = 0;
-    for (int r = 0; r < nr; ++r) {
+    for (int r = 0; r < nr && mixed; ++r) {
       const CellRange& cr = ranges[r];
       for (int32_t j = cr.begin; j < cr.end; ++j, ++t) {
         cand.x[size_t(t)] = x[0][j] + cr.shift[0];
@@ -449,9 +483,40 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     uint64_t* hits = cand.hits.data();
     const int32_t words = (total + 63) / 64;
     for (int32_t e = total; e < words * 64; ++e) cand.x[size_t(e)] = cand.y[size_t(e)] = cand.z[size_t(e)] = 1e300;
+    // A masked row (interacts_with, or a wall listed only against fluid sets) sweeps only the candidates its set may
+    // pair with, filtered once per cell and set.
+    auto filter_for = [&](int32_t si) {
+      if (filtered_for == si) return;
+      filtered_for = si;
+      const uint8_t* allow_row = allow + size_t(si) * size_t(sets);
+      int32_t f = 0;
+      for (int32_t e = 0; e < total; ++e) {
+        if (!allow_row[set_index[cj[e]]]) continue;
+        cand.fx[size_t(f)] = cx[e], cand.fy[size_t(f)] = cy[e], cand.fz[size_t(f)] = cz[e], cand.fj[size_t(f)] = cj[e];
+        ++f;
+      }
+      ftotal = f;
+      pad_filtered();
+    };
     for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
       const int32_t si = set_index[i];
       if (!mask.row_active(si)) continue;
+      if (!row_all[size_t(si)]) {
+        filter_for(si);
+        int32_t k = 0;
+        if (ftotal > 0) {
+          const int32_t fwords = (ftotal + 63) / 64;
+          sweep(x[0][i], x[1][i], x[2][i], h2, cand.fx.data(), cand.fy.data(), cand.fz.data(), fwords, hits);
+          for (int32_t w = 0; w < fwords; ++w)
+            for (uint64_t m = hits[w]; m; m &= m - 1) {
+              const int32_t j = cand.fj[size_t(w * 64 + __builtin_ctzll(m))];
+              if (j != i) out[k++] = j;
+            }
+        }
+        counts_[size_t(i) + 1] = k;
+        buf.insert(buf.end(), out, out + k);
+        continue;
+      }
       sweep(x[0][i], x[1][i], x[2][i], h2, cx, cy, cz, words, hits);
       // Visit only the hits (about 1 candidate in 8), word by word.
       int32_t k = 0;
@@ -461,14 +526,6 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
           const int32_t j = cj[e];
           if (j != i) out[k++] = j;
         }
-      if (!row_all[size_t(si)]) {
-        // Rare: drop candidates of masked sets.
-        const uint8_t* allow_row = allow + size_t(si) * size_t(sets);
-        int32_t kept = 0;
-        for (int32_t e = 0; e < k; ++e)
-          if (allow_row[set_index[out[e]]]) out[kept++] = out[e];
-        k = kept;
-      }
       counts_[size_t(i) + 1] = k;
       buf.insert(buf.end(), out, out + k);
     }

@@ -235,7 +235,8 @@ void Simulation::plan_neighbors() {
   set_is_boundary_.assign(sets_.size(), 0);
   for (size_t s = 0; s < sets_.size(); ++s) set_is_boundary_[s] = sets_[s].boundary ? 1 : 0;
 
-  // Rows: a set gets neighbor lists only when a behavior it uses has a pair pass; boundaries only in setup.
+  // Rows: a set gets neighbor lists only when a behavior it uses has a pair pass; boundaries only in setup, or
+  // (ABI 1.5 boundary_lists) against the sets that can carry a behavior asking for them.
   const int S = int(sets_.size());
   mask_ = InteractionMask(S);
   setup_mask_ = InteractionMask(S);
@@ -248,6 +249,13 @@ void Simulation::plan_neighbors() {
       mask_.set(a, b, pair && !sets_[size_t(a)].boundary);
       setup_mask_.set(a, b, true);
     }
+  }
+  for (auto& cp : calls_) {
+    if (!cp->potentially_active || !cp->has_pair || !cp->desc->boundary_lists) continue;
+    for (int a = 0; a < S; ++a)
+      for (int b = 0; b < S; ++b)
+        if (sets_[size_t(a)].boundary && !sets_[size_t(b)].boundary && cp->set_potential[size_t(b)])
+          mask_.set(a, b, true);
   }
   for (auto [a, b] : mask_overrides_off_) {
     mask_.set(a, b, false);

@@ -1,6 +1,8 @@
 # 2D hydrostatic column: a fluid 1 m deep at rest in a tank; after settling p(y) = rho0 g (H - y).
-# The viscosity is honey-like (0.2 m^2/s) so the lattice's initial rearrangement settles within a second; the
-# hydrostatic pressure does not depend on it.
+# The viscosity is honey-like (0.2 m^2/s), which keeps the square lattice square. With water's (1e-6) the column
+# comes to rest as well (tests/validation/test_fluid_at_rest.cpp), but its lattice rearranges towards hexagonal,
+# where the uncorrected SPH gradient reads 3.5 % weak, so the settled pressure runs 2-3.5 % steeper than rho0 g
+# (fluid README, "Known failure modes").
 scene:
   dimensions: 2
   end: 3.0

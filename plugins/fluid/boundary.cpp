@@ -28,4 +28,26 @@ void boundary_volume(const usph_pass_context& c) {
   }
 }
 
+// Forces stage, pair pass over static boundary particles: p_b = sum_f (p_f + rho_f g (y_f - y_b)) W_bf / sum_f W_bf
+// over fluid neighbors (Adami, Hu & Adams 2012, eq. 27, a static wall, gravity along -y), so the wall's pressure
+// belongs to the wall particle and its force on a fluid particle is central (no work on a closed path).
+void wall_pressure(const usph_pass_context& c) {
+  const auto k = usph::sdk::kernel_of(c);
+  Instance& in = instance(c);
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    if (!is_boundary(c, i)) continue;
+    double num = 0.0, den = 0.0;
+    const double yb = c.position[1][i];
+    usph::sdk::for_each_neighbor(c, i, [&](int32_t j, const auto&, double r) {
+      const double w = usph::sdk::weight(c, j);
+      if (w == 0.0 || is_boundary(c, j)) return;
+      const double W = w * k.value(r);
+      const double g = usph::sdk::get(c, reference_gravity, j);
+      num += (c.pressure[j] + c.density[j] * g * (c.position[1][j] - yb)) * W;
+      den += W;
+    });
+    in.state[size_t(i)].wall_pressure = den > 0.0 ? std::max(0.0, num / den) : 0.0;
+  }
+}
+
 }  // namespace usph_fluid

@@ -101,6 +101,7 @@ struct PackedState {
   double mass;         // m_j (moving), 0 (boundary)
   double av;           // alpha_j h c_j; 0 where the weight is 0
   double weight;       // w_j of the fluid (0 for boundaries)
+  double wall_pressure;  // p_b >= 0 of a static boundary particle (Adami et al. 2012, eq. 27); -1: none (mirror)
 };
 
 // DFSPH's per-step arrays (allocated only when it runs) and its statistics.
@@ -122,6 +123,7 @@ struct Dfsph {
 
 struct Instance {
   double derived_c = 0.0;
+  bool walls = false;  // the scene has boundary sets: their particles carry a wall pressure (boundary.cpp)
   bool dfsph = false;  // pressure_solver: dfsph
   std::vector<Packed> packed;
   std::vector<PackedState> state;
@@ -149,6 +151,7 @@ inline double sound_speed(const usph_pass_context& c, int32_t i) {
 
 // boundary.cpp: Akinci volumes (setup).
 void boundary_volume(const usph_pass_context& c);
+void wall_pressure(const usph_pass_context& c);
 // wcsph.cpp: the WCSPH passes.
 void pack(const usph_pass_context& c);
 void density(const usph_pass_context& c);
@@ -181,6 +184,7 @@ inline constexpr usph_pass_desc passes[] = {
     usph::sdk::pass("equation_of_state", USPH_PASS_PARTICLE, USPH_STAGE_STATE, &usph::sdk::kernel<&equation_of_state>),
     usph::sdk::pass("pressure_viscosity", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&forces>),
     usph::sdk::pass("xsph", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE, &usph::sdk::kernel<&apply_xsph>),
+    usph::sdk::on_demand_pass("wall_pressure", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&wall_pressure>),
     usph::sdk::on_demand_pass("dfsph_divergence_source", USPH_PASS_PAIR, USPH_STAGE_STATE,
                               &usph::sdk::kernel<&dfsph_divergence_source>),
     usph::sdk::on_demand_pass("dfsph_accel", USPH_PASS_PAIR, USPH_STAGE_STATE, &usph::sdk::kernel<&dfsph_accel>),

@@ -1,7 +1,8 @@
 // fluid: weakly compressible SPH after Becker & Teschner 2007, "Weakly compressible SPH for free surface flows"
 // (eq. 7 Tait equation of state, eq. 10 artificial viscosity), in the number-density form of Solenthaler &
 // Pajarola 2008 (eq. 4-8), with the laminar viscosity of Morris, Fox & Zhu 1997 (eq. 8), XSPH (Monaghan 1989) and
-// the boundary pressure and friction of Akinci et al. 2012 (eq. 10). Pair terms between fluid particles carry the
+// the boundary pressure and friction of Akinci et al. 2012 (eq. 10), walls at their own pressure after Adami, Hu &
+// Adams 2012 (eq. 27; boundary.cpp). Pair terms between fluid particles carry the
 // SDK's pair weight min(w_i, w_j); terms against boundary particles carry w_i. With pressure_solver: dfsph the
 // force pass keeps only the viscous terms (the pressure comes from dfsph.cpp's solves).
 #include <algorithm>
@@ -85,6 +86,7 @@ void equation_of_state(const usph_pass_context& c) {
     if (is_boundary(c, i)) {
       s.pressure_term = 0.0;
       s.mirror = 0.0;
+      s.wall_pressure = 0.0;
       s.visc_volume = v[i];
       s.visc_nu = 0.0;  // set per fluid particle from its boundary_viscosity in the force pass
       s.nu_b2 = 0.0;
@@ -97,6 +99,7 @@ void equation_of_state(const usph_pass_context& c) {
     if (w == 0.0) {
       // A moving particle without fluid (a solid): a boundary to the fluid, moving with its own velocity.
       s.pressure_term = s.mirror = s.visc_nu = s.nu_b2 = s.av = s.weight = 0.0;
+      s.wall_pressure = -1.0;  // no pressure of its own: the fluid particle's is mirrored
       s.visc_volume = v[i];
       s.mass = c.mass[i];
       continue;
@@ -128,6 +131,7 @@ void equation_of_state(const usph_pass_context& c) {
     s.mass = c.mass[i];
     s.av = tait ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
     s.weight = w;
+    s.wall_pressure = -1.0;
   }
 }
 
@@ -140,6 +144,7 @@ struct StateBlock {
   alignas(64) double vx[kBlock], vy[kBlock], vz[kBlock];
   alignas(64) double pressure_term[kBlock], mirror[kBlock], boundary_volume[kBlock], visc_volume[kBlock];
   alignas(64) double visc_nu[kBlock], nu_b2[kBlock], mass[kBlock], av[kBlock], weight[kBlock];
+  alignas(64) double wall_pressure[kBlock];
 };
 
 // Per-particle sums of the force pass.
@@ -175,11 +180,13 @@ template <class G, bool Xsph, uint32_t Type>
     const double rho = w > 0.0 ? c.density[i] : rho0;
     const double m = c.mass[i];
     const double pr = in.dfsph ? 0.0 : c.pressure[i];
-    // Pressure coefficients: fluid neighbors m_i p_i/rho_i^2 + term_j/m_i; boundary neighbors get the particle's
-    // own pressure mirrored at rest density, times psi_b = rho0 V_b (Akinci 2012, eq. 10).
+    // Pressure coefficients: fluid neighbors m_i p_i/rho_i^2 + term_j/m_i; a boundary share rho0 (p_i / rho_i^2 +
+    // p_b / rho0^2) times psi_b = rho0 V_b (Akinci 2012, eq. 10), p_b a static wall's own pressure (Adami 2012) or
+    // p_i mirrored where the neighbor has none (a moving solid: wall_pressure < 0).
     const double own = m * pr / (rho * rho);
     const double inv_m = 1.0 / m;
-    const double mirror = rho0 * pr * (1.0 / (rho * rho) + 1.0 / (rho0 * rho0));
+    const double own_wall = rho0 * pr / (rho * rho);
+    const double inv_rho0 = 1.0 / rho0;
     const double nu = si.visc_nu;
     const double nu_b2 = w > 0.0 ? 2.0 * usph::sdk::get(c, boundary_viscosity, i) : 0.0;
     const double inv_rho = 1.0 / rho;
@@ -202,6 +209,7 @@ template <class G, bool Xsph, uint32_t Type>
       g.mass[q] = sj.mass;
       g.av[q] = sj.av;
       g.weight[q] = sj.weight;
+      g.wall_pressure[q] = sj.wall_pressure;
     };
     auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
       // Locals seeded with the running sums (a reduction cannot name a captured variable).
@@ -229,7 +237,8 @@ template <class G, bool Xsph, uint32_t Type>
         const double wr = (g.weight[q] - wij) * g.mass[q] * inv_m * own_volume;
         const double vb = g.boundary_volume[q];
         const double vv = g.visc_volume[q];
-        const double press = wij * (own + g.pressure_term[q] * inv_m) + wb * vb * mirror + wr * g.mirror[q];
+        const double against = own_wall + (g.wall_pressure[q] >= 0.0 ? g.wall_pressure[q] : pr) * inv_rho0;
+        const double press = wij * (own + g.pressure_term[q] * inv_m) + wb * vb * against + wr * g.mirror[q];
         // Morris et al. 1997, eq. 8 with mu = rho nu: m_j (nu_i / rho_j + nu_j / rho_i) (x_ij . grad W) /
         // (r^2 + 0.01 h^2) v_ij, symmetric in i and j so that momentum is conserved; boundaries: 2 nu_b V_b.
         const double visc_coef = wij * (nu * vv + g.visc_nu[q] * g.mass[q] * inv_rho) + wb * nu_b2 * vb + wr * g.nu_b2[q];

@@ -1,8 +1,9 @@
 // Scheduler: identical results with 1 and 2 threads and whatever the input order of particles; zero-weight
-// behaviors are skipped.
+// behaviors are skipped; boundary particles have lists only for a behavior that asks (ABI 1.5 boundary_lists).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <random>
@@ -93,4 +94,88 @@ TEST(Scheduler, ZeroWeightBehaviorIsSkippedAndChangesNothing) {
     return std::vector<double>(sim.particles().x(1), sim.particles().x(1) + 3);
   };
   EXPECT_EQ(run(false), run(true));
+}
+
+namespace {
+
+// ABI 1.5 boundary_lists: a pair pass that records the list of every boundary particle (store indices; slots sized
+// before the run, one per particle, each written only by the chunk that owns it).
+std::vector<std::vector<int32_t>> g_boundary_lists;
+
+void record_boundary_lists(const usph_pass_context& c) {
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    if (!c.set_is_boundary[c.set_index[i]]) continue;
+    auto& out = g_boundary_lists[size_t(i)];
+    out.clear();
+    if (c.neighbor_offsets)
+      for (int32_t n = c.neighbor_offsets[i]; n < c.neighbor_offsets[i + 1]; ++n) out.push_back(c.neighbors[n]);
+  }
+}
+
+inline constexpr usph_pass_desc lister_passes[] = {
+    usph::sdk::pass("record", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&record_boundary_lists>)};
+
+constexpr usph_behavior_desc lister(bool boundary_lists) {
+  usph_behavior_desc d = usph::sdk::behavior("toy_lister", "1", "records boundary lists", toy::fluid_props, lister_passes);
+  d.boundary_lists = boundary_lists ? 1u : 0u;
+  return d;
+}
+constexpr usph_behavior_desc lister_with = lister(true), lister_without = lister(false);
+
+// Water over a two-row wall, and a set that carries nothing beside it; nothing moves (no forces).
+void run_lister(const usph_behavior_desc* d, Simulation& sim) {
+  const int water = sim.add_set("water", false), other = sim.add_set("other", false), wall = sim.add_set("wall", true);
+  sim.use(water, sim.add_instance("lister", sim.add_behavior(d, "toy"), {{1000, 0, 0}, {2e4, 0, 0}}));
+  std::vector<std::array<double, 3>> w, o, b;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) w.push_back({0.05 * i + 0.0131 * (j % 2), 0.05 * j + 0.01, 0});
+  for (int j = 0; j < 4; ++j) o.push_back({0.45, 0.05 * j, 0});
+  for (int i = -4; i < 12; ++i)
+    for (int r = 1; r <= 2; ++r) b.push_back({0.05 * i, -0.05 * r + 0.02, 0});
+  sim.add_particles(water, w);
+  sim.add_particles(other, o);
+  sim.add_particles(wall, b);
+  g_boundary_lists.assign(w.size() + o.size() + b.size(), {});
+  sim.setup();
+  sim.advance_to(0.01);
+}
+
+}  // namespace
+
+TEST(Scheduler, BoundaryListsHoldExactlyTheBehaviorsParticlesWithinTheSupport) {
+  SimulationSettings s;
+  s.dimensions = 2;
+  s.spacing = 0.05;
+  Simulation sim(s);
+  run_lister(&lister_with, sim);
+  const ParticleStore& ps = sim.particles();
+  const int water = 0;
+  const double H = sim.support();
+  int listed = 0;
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    if (ps.sets()[i] != 2) continue;
+    std::vector<int32_t> expected;
+    for (int32_t j = 0; j < ps.size(); ++j)
+      if (ps.sets()[j] == water && std::hypot(ps.x(0)[i] - ps.x(0)[j], ps.x(1)[i] - ps.x(1)[j]) < H) expected.push_back(j);
+    std::vector<int32_t> got = g_boundary_lists[size_t(i)];
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected) << "wall particle at (" << ps.x(0)[i] << ", " << ps.x(1)[i] << ")";
+    listed += int(got.size());
+  }
+  // Not vacuous: the wall's top row sees the water above it (36 pairs in this geometry), and the set 'other' stands
+  // within H of the wall but carries no lister, so the equality above also checks that it is left out.
+  EXPECT_GT(listed, 0);
+}
+
+TEST(Scheduler, BoundaryParticlesHaveEmptyListsWithoutBoundaryLists) {
+  SimulationSettings s;
+  s.dimensions = 2;
+  s.spacing = 0.05;
+  Simulation sim(s);
+  run_lister(&lister_without, sim);
+  const ParticleStore& ps = sim.particles();
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    if (ps.sets()[i] != 2) continue;
+    EXPECT_TRUE(g_boundary_lists[size_t(i)].empty());
+  }
 }

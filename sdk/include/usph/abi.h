@@ -19,8 +19,9 @@
  * usph_pass_context.pinned and period_origin; 1.3 appends usph_behavior_desc.save_state and load_state (instance
  * state for checkpoints); 1.4 appends usph_behavior_desc.particles_added (a store that grows: emitters) and
  * wide_support_factor with usph_pass_context.wide_support, wide_neighbor_offsets and wide_neighbors (a second, longer
- * neighbor list between a behavior's sets and the others: control particles). A 1.0 plugin loads unchanged (the
- * host zero-fills what it lacks).
+ * neighbor list between a behavior's sets and the others: control particles); 1.5 appends
+ * usph_behavior_desc.boundary_lists (boundary particles listed against the behavior's sets: a wall that takes its
+ * pressure from the fluid beside it). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -38,8 +39,9 @@
  *     deterministic (the same for any thread count). The grid measures distances on shifted copies, so a term
  *     that needs r < H exactly tests it again.
  *  3. Who has a list. Outside setup, particles of non-boundary sets that carry a behavior with a pair pass outside
- *     setup; every other particle (boundaries included) has an empty list, and neighbor_offsets is NULL when no
- *     behavior has such a pass. In the setup stage (its passes and its hook) every particle has its list.
+ *     setup, and (1.5) particles of boundary sets when an active behavior asks for boundary_lists: theirs hold only
+ *     the particles of the non-boundary sets that can carry that behavior. Every other particle has an empty list,
+ *     and neighbor_offsets is NULL when no behavior has such a pass. In the setup stage (its passes and its hook) every particle has its list.
  *  4. Lifetime. Lists and particle indices are fixed from the begin stage to the end stage of a step; the host
  *     sorts particles between steps. Never keep a raw index across steps: keep a particle-index channel, which
  *     the host remaps on every permutation.
@@ -66,7 +68,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 4
+#define USPH_ABI_MINOR 5
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -374,6 +376,12 @@ typedef struct usph_behavior_desc {
    * behavior with those of every other non-boundary set, both ways, and nothing else (control particles and the
    * fluid they steer; usph_pass_context.wide_*). The main lists stay at the support. 0: none. */
   usph_real wide_support_factor;
+
+  /* 1.5, optional: nonzero asks that particles of boundary sets have neighbor lists in every step the behavior is
+   * active, holding their neighbors in the non-boundary sets that can carry the behavior (never other boundary
+   * particles), so a pass can compute a value on the wall from the fluid beside it (the fluid's wall pressure,
+   * Adami et al. 2012). The lists of the behavior's own particles are unchanged. 0: boundaries have none. */
+  uint32_t boundary_lists;
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {
