@@ -26,3 +26,13 @@ if(USPH_MESH)
   add_test(NAME bench_mesh_smoke COMMAND bench_mesh --repeat 1)
   set_tests_properties(bench_mesh_smoke PROPERTIES LABELS bench TIMEOUT 600)
 endif()
+
+# Wall time per simulated second with each pressure solver on dambreak3d_bench.yaml (prints figures).
+add_executable(bench_solvers bench_solvers.cpp)
+target_link_libraries(bench_solvers PRIVATE usph_host)
+target_compile_definitions(bench_solvers PRIVATE USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}" USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_solvers fluid gravity)
+add_test(NAME bench_solvers_smoke COMMAND bench_solvers --simulate 0.02 --spacing 0.05)
+set_tests_properties(bench_solvers_smoke PROPERTIES LABELS bench TIMEOUT 300)
+add_test(NAME bench_solvers_full COMMAND bench_solvers)
+set_tests_properties(bench_solvers_full PROPERTIES LABELS bench_full TIMEOUT 3600)

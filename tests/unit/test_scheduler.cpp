@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -123,7 +124,12 @@ constexpr usph_behavior_desc lister(bool boundary_lists) {
 constexpr usph_behavior_desc lister_with = lister(true), lister_without = lister(false);
 
 // Water over a two-row wall, and a set that carries nothing beside it; nothing moves (no forces).
-void run_lister(const usph_behavior_desc* d, Simulation& sim) {
+std::unique_ptr<Simulation> run_lister(const usph_behavior_desc* d) {
+  SimulationSettings s;
+  s.dimensions = 2;
+  s.spacing = 0.05;
+  auto owned = std::make_unique<Simulation>(s);
+  Simulation& sim = *owned;
   const int water = sim.add_set("water", false), other = sim.add_set("other", false), wall = sim.add_set("wall", true);
   sim.use(water, sim.add_instance("lister", sim.add_behavior(d, "toy"), {{1000, 0, 0}, {2e4, 0, 0}}));
   std::vector<std::array<double, 3>> w, o, b;
@@ -138,16 +144,14 @@ void run_lister(const usph_behavior_desc* d, Simulation& sim) {
   g_boundary_lists.assign(w.size() + o.size() + b.size(), {});
   sim.setup();
   sim.advance_to(0.01);
+  return owned;
 }
 
 }  // namespace
 
 TEST(Scheduler, BoundaryListsHoldExactlyTheBehaviorsParticlesWithinTheSupport) {
-  SimulationSettings s;
-  s.dimensions = 2;
-  s.spacing = 0.05;
-  Simulation sim(s);
-  run_lister(&lister_with, sim);
+  const auto owned = run_lister(&lister_with);
+  const Simulation& sim = *owned;
   const ParticleStore& ps = sim.particles();
   const int water = 0;
   const double H = sim.support();
@@ -168,12 +172,8 @@ TEST(Scheduler, BoundaryListsHoldExactlyTheBehaviorsParticlesWithinTheSupport) {
 }
 
 TEST(Scheduler, BoundaryParticlesHaveEmptyListsWithoutBoundaryLists) {
-  SimulationSettings s;
-  s.dimensions = 2;
-  s.spacing = 0.05;
-  Simulation sim(s);
-  run_lister(&lister_without, sim);
-  const ParticleStore& ps = sim.particles();
+  const auto owned = run_lister(&lister_without);
+  const ParticleStore& ps = owned->particles();
   for (int32_t i = 0; i < ps.size(); ++i) {
     if (ps.sets()[i] != 2) continue;
     EXPECT_TRUE(g_boundary_lists[size_t(i)].empty());

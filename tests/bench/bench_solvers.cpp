@@ -1,0 +1,82 @@
+// Per simulated second, not only per step (issue 9 section 4, issue 14 mark 6): examples/scenes/dambreak3d_bench.yaml
+// (SPlisHSPlasH's stock dam break) run for a stretch of simulated time with each pressure solver. Prints fluid
+// particles, steps, mean dt, ms per step, wall seconds per simulated second, the largest density error sampled every
+// 10 ms of simulated time (max over fluid particles of rho/rho0 - 1 at the start of a step), and the solver's own
+// summary (DFSPH's iteration counts). Asserts nothing about time.
+// Usage: bench_solvers [--solvers wcsph,dfsph] [--simulate 0.5] [--threads 2] [--spacing 0.02]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "plugin_loader.hpp"
+#include "scene.hpp"
+
+namespace {
+
+void run(const std::string& solver, double simulate, double spacing, int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  usph::host::PluginLoader loader;
+  loader.add_search_dir(USPH_PLUGIN_DIR);
+  usph::host::SceneSpec scene =
+      usph::host::parse_scene(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak3d_bench.yaml");
+  scene.spacing = spacing;
+  scene.end = simulate;
+  for (auto& b : scene.behaviors)
+    if (b.name == "water") b.node["pressure_solver"] = solver;
+  usph::host::resolve_scene(scene, loader);
+  auto sim = usph::host::build_simulation(scene);
+  sim->setup();
+  int cube = -1;
+  for (size_t s = 0; s < sim->sets().size(); ++s)
+    if (sim->sets()[s].name == "cube") cube = int(s);
+  const auto& ps = sim->particles();
+  double worst = 0.0;
+  for (int k = 1; k * 0.01 < simulate + 1e-12; ++k) {
+    sim->advance_to(std::min(simulate, k * 0.01));
+    const double* rho = ps.channel(ps.density).reals();
+    const double* rho0 = ps.channel(ps.rest_density).reals();
+    for (int32_t i = 0; i < ps.size(); ++i)
+      if (ps.sets()[i] == cube) worst = std::max(worst, rho[i] / rho0[i] - 1.0);
+  }
+  sim->advance_to(simulate);
+  const double steps = double(sim->steps()), wall = sim->stepping_seconds();
+  std::printf("%7s %9d %7.0f %10.3e %9.1f %11.1f %9.3f %%  %s\n", solver.c_str(), sim->sets()[size_t(cube)].count, steps,
+              simulate / steps, 1e3 * wall / steps, wall / simulate, 100.0 * worst, sim->behavior_summaries().c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> solvers{"wcsph", "dfsph"};
+  double simulate = 0.5, spacing = 0.02;
+  int threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--solvers") {
+      solvers.clear();
+      std::stringstream ss(argv[i + 1]);
+      for (std::string item; std::getline(ss, item, ',');) solvers.push_back(item);
+    } else if (a == "--simulate") simulate = std::atof(argv[i + 1]);
+    else if (a == "--threads") threads = std::atoi(argv[i + 1]);
+    else if (a == "--spacing") spacing = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: bench_solvers [--solvers wcsph,dfsph] [--simulate T] [--threads N] [--spacing d]\n");
+      return 2;
+    }
+  }
+  if (!(simulate > 0.0) || !(spacing > 0.0) || threads < 1) {
+    std::fprintf(stderr, "bench_solvers: --simulate and --spacing must be > 0, --threads >= 1\n");
+    return 2;
+  }
+  std::printf("dambreak3d_bench.yaml at d = %g m for %g s of simulated time, %d threads\n", spacing, simulate, threads);
+  std::printf("%7s %9s %7s %10s %9s %11s %10s  %s\n", "solver", "fluid", "steps", "mean dt", "ms/step", "wall/sim s",
+              "max rho err", "summary");
+  for (const auto& s : solvers) run(s, simulate, spacing, threads);
+  return 0;
+}
