@@ -37,13 +37,13 @@ void wall_pressure(const usph_pass_context& c) {
   for (int32_t i = c.begin; i < c.end; ++i) {
     if (!is_boundary(c, i)) continue;
     double num = 0.0, den = 0.0;
-    const double yb = c.position[1][i];
-    usph::sdk::for_each_neighbor(c, i, [&](int32_t j, const auto&, double r) {
+    usph::sdk::for_each_neighbor(c, i, [&](int32_t j, const auto& x_bf, double r) {
       const double w = usph::sdk::weight(c, j);
       if (w == 0.0 || is_boundary(c, j)) return;
       const double W = w * k.value(r);
       const double g = usph::sdk::get(c, reference_gravity, j);
-      num += (c.pressure[j] + c.density[j] * g * (c.position[1][j] - yb)) * W;
+      // y_f - y_b = -(x_b - x_f)_y, the minimum image on a periodic y axis.
+      num += (c.pressure[j] - c.density[j] * g * x_bf[1]) * W;
       den += W;
     });
     in.state[size_t(i)].wall_pressure = den > 0.0 ? std::max(0.0, num / den) : 0.0;

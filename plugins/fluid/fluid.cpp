@@ -90,11 +90,12 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.1.0",
+      "fluid", "1.2.0",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "
-      "al. 1997 laminar viscosity, optional XSPH (Monaghan 1989); boundary particles after Akinci et al. 2012. "
+      "al. 1997 laminar viscosity, optional XSPH (Monaghan 1989); boundary particles after Akinci et al. 2012, "
+      "static walls at their own pressure (Adami, Hu & Adams 2012, eq. 27). "
       "Fluid pair terms carry the pair weight min(w_i, w_j), boundary terms w_i. "
       "Fails when c is too low for the flow (density error (v/c)^2 grows), and at very low viscosity without XSPH "
       "(particle noise).",

@@ -32,7 +32,8 @@ inline constexpr usph_property_desc properties[] = {
                              "1992), acting on approaching pairs only; damps the acoustic noise of WCSPH",
                              "1", 0.1, 0.0, 1.0, USPH_PROP_ANIMATABLE | USPH_PROP_PER_PARTICLE),
     usph::sdk::real_property("reference_gravity",
-                             "|g| along -y used to derive speed_of_sound and the hydrostatic start; set it to the "
+                             "|g| along -y used to derive speed_of_sound, the hydrostatic start and the walls' hydrostatic "
+                             "correction (Adami 2012); set it to the "
                              "scene's gravity",
                              "m/s^2", 9.81, 0.0, 1.0e4),
     usph::sdk::bool_property("hydrostatic_start",
