@@ -30,7 +30,8 @@ void boundary_volume(const usph_pass_context& c) {
 
 // Forces stage, pair pass over static boundary particles: p_b = sum_f (p_f + rho_f g (y_f - y_b)) W_bf / sum_f W_bf
 // over fluid neighbors (Adami, Hu & Adams 2012, eq. 27, a static wall, gravity along -y), so the wall's pressure
-// belongs to the wall particle and its force on a fluid particle is central (no work on a closed path).
+// belongs to the wall particle and its push on a fluid particle is a central force: unlike the mirrored p_i, it has
+// no curl beside a side wall to pump a circulation there (fluid README, "Walls").
 void wall_pressure(const usph_pass_context& c) {
   const auto k = usph::sdk::kernel_of(c);
   Instance& in = instance(c);
