@@ -42,15 +42,16 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       in.packed.resize(size_t(c.particle_count));
       in.state.resize(size_t(c.particle_count));
       if (in.dfsph) in.solver.resize(size_t(c.particle_count));
-      // Walls (boundary sets) have lists (boundary_lists below) and take their pressure from the fluid beside them.
-      in.walls = false;
-      for (int32_t s = 0; s < c.set_count; ++s) in.walls = in.walls || c.set_is_boundary[s] != 0;
       return USPH_OK;
     case USPH_STAGE_STATE: return in.dfsph ? dfsph_divergence_solve(c) : USPH_OK;
-    case USPH_STAGE_FORCES:
+    case USPH_STAGE_FORCES: {
+      // Walls (boundary sets) have lists (boundary_lists below) and take their pressure from the fluid beside them;
       // DFSPH mirrors its pressure at walls inside its solves (dfsph.cpp).
-      if (!in.walls || in.dfsph) return USPH_OK;
+      bool walls = false;
+      for (int32_t s = 0; s < c.set_count; ++s) walls = walls || c.set_is_boundary[s] != 0;
+      if (!walls || in.dfsph) return USPH_OK;
       return c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "wall_pressure"));
+    }
     case USPH_STAGE_INTEGRATE: return in.dfsph ? dfsph_density_solve(c) : USPH_OK;
   }
   return USPH_OK;

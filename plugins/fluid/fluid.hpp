@@ -124,7 +124,6 @@ struct Dfsph {
 
 struct Instance {
   double derived_c = 0.0;
-  bool walls = false;  // the scene has boundary sets: their particles carry a wall pressure (boundary.cpp)
   bool dfsph = false;  // pressure_solver: dfsph
   std::vector<Packed> packed;
   std::vector<PackedState> state;

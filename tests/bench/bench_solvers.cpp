@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +78,14 @@ int main(int argc, char** argv) {
   std::printf("dambreak3d_bench.yaml at d = %g m for %g s of simulated time, %d threads\n", spacing, simulate, threads);
   std::printf("%7s %9s %7s %10s %9s %11s %10s  %s\n", "solver", "fluid", "steps", "mean dt", "ms/step", "wall/sim s",
               "max rho err", "summary");
-  for (const auto& s : solvers) run(s, simulate, spacing, threads);
+  for (const auto& s : solvers) {
+    try {
+      run(s, simulate, spacing, threads);
+    } catch (const std::exception& e) {
+      // A scene or plugin error (an unknown solver name is the scene's enum error): said, not a crash.
+      std::fprintf(stderr, "bench_solvers: %s: %s\n", s.c_str(), e.what());
+      return 1;
+    }
+  }
   return 0;
 }
