@@ -454,8 +454,15 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   if (checking_) check_outputs(nullptr, -1, USPH_STAGE_INTEGRATE, 0, n);
   run_stage(USPH_STAGE_INTEGRATE);
   // Pins hold whatever the integrate hooks did (a solver's position correction); kinematic particles keep their
-  // motion's velocity (their next position comes from the motion at the next step).
+  // motion's velocity (their next position comes from the motion at the next step). A hook's correction can carry a
+  // particle past a periodic face, so positions are wrapped again: the grid's cells across the face assume them
+  // inside the period.
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
+    for (int a = 0; a < dims; ++a) {
+      if (!(plen[a] > 0.0)) continue;
+      for (int32_t i = r.begin(); i < r.end(); ++i)
+        if (!set_is_boundary_[size_t(set_of[i])]) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
+    }
     for (int32_t i = r.begin(); i < r.end(); ++i) {
       if (!pinned[i]) continue;
       for (int a = 0; a < 3; ++a) {

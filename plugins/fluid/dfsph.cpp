@@ -152,8 +152,15 @@ void dfsph_divergence_source(const usph_pass_context& c) {
   clear_range(c);
   each_active(c, [&](const auto& g, int32_t i, double wi) {
     const size_t u = size_t(i);
-    // Only compression is corrected; a particle short of neighbors (at the free surface) is left alone.
-    s.source[u] = std::max(density_rate(g, c, k, i, wi), 0.0);
+    // With a free surface only compression is corrected, and a particle short of neighbors (at the surface) is
+    // left alone; a fluid that fills its domain corrects both signs.
+    const double rate = density_rate(g, c, k, i, wi);
+    if (s.two_sided) {
+      s.source[u] = rate;
+      s.kappa[u] = 0.5 * std::clamp(stored_kappa(c, Dfsph::divergence, i), -0.5, 0.5) / s.dt;
+      return;
+    }
+    s.source[u] = std::max(rate, 0.0);
     s.deficient[u] = c.neighbor_offsets[i + 1] - c.neighbor_offsets[i] < few;
     if (s.deficient[u]) s.source[u] = 0.0;
     // Warm start: half the last step's value (stored times dt), capped as SPlisHSPlasH does.
@@ -169,8 +176,11 @@ void dfsph_density_source(const usph_pass_context& c) {
     const size_t u = size_t(i);
     s.source[u] = c.density[i] / usph::sdk::get(c, rest_density, i) + s.dt * density_rate(g, c, k, i, wi);
     // Warm start: half the last step's value (stored times dt^2), capped as SPlisHSPlasH does.
-    s.kappa[u] =
-        s.source[u] > 1.0 ? 0.5 * std::min(stored_kappa(c, Dfsph::density, i), 0.00025) / (s.dt * s.dt) : 0.0;
+    const double stored = stored_kappa(c, Dfsph::density, i);
+    if (s.two_sided)
+      s.kappa[u] = 0.5 * std::clamp(stored, -0.00025, 0.00025) / (s.dt * s.dt);
+    else
+      s.kappa[u] = s.source[u] > 1.0 ? 0.5 * std::min(stored, 0.00025) / (s.dt * s.dt) : 0.0;
   });
 }
 
@@ -189,15 +199,21 @@ void dfsph_accel(const usph_pass_context& c) {
   });
 }
 
+namespace {
+// Jacobi's relaxation. The one-sided iteration only raises kappa and converges at 1; the two-sided one diverged at 1
+// on the Taylor-Green vortex (mean error 1.8e3 after 100 iterations in its first step), so it takes half steps.
+double relaxation(const Dfsph& s) { return s.two_sided ? 0.5 : 1.0; }
+}  // namespace
+
 void dfsph_divergence_update(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   const auto k = usph::sdk::kernel_of(c);
   each_active(c, [&](const auto& g, int32_t i, double wi) {
     const size_t u = size_t(i);
-    double residual = std::min(-s.source[u] - s.dt * accel_divergence(g, c, k, i, wi), 0.0);
-    if (s.deficient[u]) residual = 0.0;
-    s.kappa[u] -= residual * s.factor[u] / s.dt;
-    s.error[u] = -residual;
+    double residual = s.target - s.source[u] - s.dt * accel_divergence(g, c, k, i, wi);
+    if (!s.two_sided) residual = s.deficient[u] ? 0.0 : std::min(residual, 0.0);
+    s.kappa[u] -= relaxation(s) * residual * s.factor[u] / s.dt;
+    s.error[u] = std::abs(residual);
   });
 }
 
@@ -206,9 +222,10 @@ void dfsph_density_update(const usph_pass_context& c) {
   const auto k = usph::sdk::kernel_of(c);
   each_active(c, [&](const auto& g, int32_t i, double wi) {
     const size_t u = size_t(i);
-    const double residual = std::min(1.0 - s.source[u] - s.dt * s.dt * accel_divergence(g, c, k, i, wi), 0.0);
-    s.kappa[u] -= residual * s.factor[u] / (s.dt * s.dt);
-    s.error[u] = -residual;
+    double residual = s.target - s.source[u] - s.dt * s.dt * accel_divergence(g, c, k, i, wi);
+    if (!s.two_sided) residual = std::min(residual, 0.0);
+    s.kappa[u] -= relaxation(s) * residual * s.factor[u] / (s.dt * s.dt);
+    s.error[u] = std::abs(residual);
   });
 }
 
@@ -231,7 +248,8 @@ void dfsph_apply_density(const usph_pass_context& c) {
       c.position[a][i] += s.dt * s.dt * s.accel[a][size_t(i)];
     }
     const double ki = s.kappa[size_t(i)];
-    c.pressure[i] = std::max(ki, 0.0) * c.density[i] * c.density[i] / usph::sdk::get(c, rest_density, i);
+    const double rho0 = usph::sdk::get(c, rest_density, i);
+    c.pressure[i] = (s.two_sided ? ki : std::max(ki, 0.0)) * c.density[i] * c.density[i] / rho0;
     stored_kappa(c, Dfsph::density, i) = ki * s.dt * s.dt;
   }
 }
@@ -253,6 +271,16 @@ double fluid_count(const usph_pass_context& c) {
   double n = 0.0;
   for (int32_t i = 0; i < c.particle_count; ++i) n += active(c, i) ? 1.0 : 0.0;
   return n;
+}
+
+// A fluid that fills its domain keeps its volume: a uniform part of the source (the kernel's sum on the lattice,
+// about 1e-3 off 1) is one no pressure can change, since a uniform kappa pushes nowhere. Its solves aim at the
+// source's mean (the sources are 0 off the active particles).
+double mean_of(const usph_pass_context& c, const std::vector<double>& source) {
+  double sum = 0.0;
+  c.host->reduce(c.host_context, source.data(), USPH_REDUCE_SUM, &sum);
+  const double n = fluid_count(c);
+  return n > 0.0 ? sum / n : 0.0;
 }
 
 // The pressure acceleration with the pair weights, then the pass that applies it.
@@ -320,6 +348,7 @@ usph_status dfsph_divergence_solve(const usph_pass_context& c) {
   s.mode = Dfsph::divergence;
   s.dt = c.dt;
   if (const usph_status st = run(c, pass_divergence_source); st != USPH_OK) return st;
+  s.target = s.two_sided ? mean_of(c, s.source) : 0.0;
   const double tolerance = usph::sdk::get(c, divergence_tolerance, 0) / s.dt;
   const SolveResult r = iterate(c, pass_divergence_update, tolerance, 1);
   ++s.divergence_solves;
@@ -338,6 +367,7 @@ usph_status dfsph_density_solve(const usph_pass_context& c) {
   s.mode = Dfsph::density;
   s.dt = c.dt;
   if (const usph_status st = run(c, pass_density_source); st != USPH_OK) return st;
+  s.target = s.two_sided ? mean_of(c, s.source) : 1.0;
   const double tolerance = usph::sdk::get(c, density_tolerance, 0);
   const SolveResult r = iterate(c, pass_density_update, tolerance, 2);
   ++s.density_solves;

@@ -42,6 +42,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       in.packed.resize(size_t(c.particle_count));
       in.state.resize(size_t(c.particle_count));
       if (in.dfsph) in.solver.resize(size_t(c.particle_count));
+      in.solver.two_sided = usph::sdk::get(c, free_surface, 0) == 0.0;
       return USPH_OK;
     case USPH_STAGE_STATE: return in.dfsph ? dfsph_divergence_solve(c) : USPH_OK;
     case USPH_STAGE_FORCES: {
@@ -91,7 +92,7 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.2.0",
+      "fluid", "1.3.0",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "

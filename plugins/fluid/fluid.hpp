@@ -54,6 +54,11 @@ inline constexpr usph_property_desc properties[] = {
                              "below this fraction of rho0 (SPlisHSPlasH's 0.1 %)",
                              "1", 1.0e-3, 1.0e-9, 1.0),
     usph::sdk::int_property("max_iterations", "DFSPH: most iterations of each solve per step", 100.0, 1.0, 1.0e4),
+    usph::sdk::bool_property("free_surface",
+                             "DFSPH: true (a fluid with a free surface): the solves correct compression only, the "
+                             "pressure is at least 0; false (a fluid that fills a periodic or closed domain): they "
+                             "correct rarefaction too, and the pressure may be negative",
+                             true),
 };
 
 inline constexpr auto rest_density = usph::sdk::scalar_handle(properties, "rest_density");
@@ -69,6 +74,7 @@ inline constexpr auto pressure_solver = usph::sdk::scalar_handle(properties, "pr
 inline constexpr auto density_tolerance = usph::sdk::scalar_handle(properties, "density_tolerance");
 inline constexpr auto divergence_tolerance = usph::sdk::scalar_handle(properties, "divergence_tolerance");
 inline constexpr auto max_iterations = usph::sdk::scalar_handle(properties, "max_iterations");
+inline constexpr auto free_surface = usph::sdk::scalar_handle(properties, "free_surface");
 
 inline constexpr usph_channel_desc channels[] = {
     usph::sdk::channel("fluid_volume",
@@ -116,6 +122,8 @@ struct Dfsph {
   std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
   double dt = 0.0;                // the step the current solve works with
   bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
+  bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)
+  double target = 1.0;            // what the source is driven to: rho0 (1) or 0, or with two_sided its mean
   int64_t density_solves = 0, divergence_solves = 0, density_iterations = 0, divergence_iterations = 0;
   int max_density_iterations = 0, max_divergence_iterations = 0;
   bool warned_density = false, warned_divergence = false;

@@ -113,3 +113,34 @@ TEST(Integrator, PinnedParticleStaysWhileItsNeighborFalls) {
     }
   }
 }
+
+namespace {
+// A solver's position correction in the integrate stage (as DFSPH's x += dt^2 a_p): dx along x each step.
+void nudge(const usph_pass_context& c) {
+  for (int32_t i = c.begin; i < c.end; ++i) c.position[0][i] += usph::sdk::property(c, 0, i, 0);
+}
+constexpr usph_property_desc nudge_props[] = {usph::sdk::real_property("dx", "shift per step", "m", 0.07, 0.0, 1.0)};
+constexpr usph_pass_desc nudge_passes[] = {
+    usph::sdk::pass("nudge", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE, &usph::sdk::kernel<&nudge>)};
+constexpr usph_behavior_desc nudger = usph::sdk::behavior("toy_nudge", "1", "moves particles in the integrate stage",
+                                                          nudge_props, nudge_passes);
+}  // namespace
+
+// The grid's cells across a periodic face assume positions inside the period; a particle an integrate-stage
+// correction carried past the face must be wrapped back, or it loses its neighbors across the face.
+TEST(Integrator, PositionsMovedByIntegrateHooksAreWrappedIntoThePeriod) {
+  SimulationSettings s;
+  s.dimensions = 2;
+  s.spacing = 0.1;
+  s.max_dt = 0.01;
+  s.period_min = {0.0, 0.0, 0.0};
+  s.period_length = {1.0, 1.0, 0.0};
+  Simulation sim(s);
+  const int set = sim.add_set("drifting", false);
+  sim.use(set, sim.add_instance("nudge", sim.add_behavior(&nudger, "toy"), {{0.07}}));
+  sim.add_particles(set, {{0.9, 0.5, 0.0}}, {0.0, 0.0, 0.0});
+  sim.setup();
+  sim.advance_to(0.02);
+  ASSERT_EQ(sim.steps(), 2);
+  EXPECT_NEAR(sim.particles().x(0)[0], 0.04, 1e-12);  // 0.9 + 2 x 0.07 = 1.04, wrapped into [0, 1)
+}

@@ -1,6 +1,6 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
 # validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
-foreach(t hydrostatic fluid_at_rest dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky cloth emitter control)
+foreach(t hydrostatic fluid_at_rest taylor_green dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky cloth emitter control)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -17,6 +17,7 @@ target_link_libraries(test_emitter PRIVATE Eigen3::Eigen)
 target_link_libraries(test_control PRIVATE Eigen3::Eigen)
 add_test(NAME validation_hydrostatic_coarse COMMAND test_hydrostatic --gtest_filter=Hydrostatic.*)
 add_test(NAME validation_fluid_at_rest COMMAND test_fluid_at_rest --gtest_filter=-*Fine.*)
+add_test(NAME validation_taylor_green COMMAND test_taylor_green --gtest_filter=TaylorGreen.*)
 add_test(NAME validation_dambreak_coarse COMMAND test_dambreak --gtest_filter=DamBreak.*)
 add_test(NAME validation_timeline_coarse COMMAND test_timeline_scenes --gtest_filter=LayeredFluids.*:WaterToHoney.*)
 add_test(NAME validation_fluid_parameters COMMAND test_fluid_parameters)
@@ -29,12 +30,13 @@ add_test(NAME validation_sand_coarse COMMAND test_sand --gtest_filter=-*Fine.*)
 add_test(NAME validation_cloth COMMAND test_cloth --gtest_filter=-*Fine.*)
 add_test(NAME validation_emitter COMMAND test_emitter)
 add_test(NAME validation_control COMMAND test_control)
-set_tests_properties(validation_hydrostatic_coarse validation_fluid_at_rest validation_dambreak_coarse validation_timeline_coarse
+set_tests_properties(validation_hydrostatic_coarse validation_fluid_at_rest validation_taylor_green validation_dambreak_coarse validation_timeline_coarse
   validation_fluid_parameters validation_dfsph_coarse validation_heat validation_elastic_coarse validation_candle_coarse
   validation_rigid_coarse validation_sand_coarse validation_cloth validation_emitter validation_control PROPERTIES
   LABELS validation TIMEOUT 600)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_fluid_at_rest_fine COMMAND test_fluid_at_rest --gtest_filter=*Fine.*)
+add_test(NAME validation_taylor_green_fine COMMAND test_taylor_green --gtest_filter=TaylorGreenFine.*)
 add_test(NAME validation_dambreak_fine COMMAND test_dambreak --gtest_filter=DamBreakFine.*)
 add_test(NAME validation_timeline_fine COMMAND test_timeline_scenes --gtest_filter=LayeredFluidsFine.*)
 add_test(NAME validation_elastic_fine COMMAND test_elastic --gtest_filter=*Fine.*)
@@ -44,7 +46,7 @@ add_test(NAME validation_sand_fine COMMAND test_sand --gtest_filter=*Fine.*)
 add_test(NAME validation_ducky_fine COMMAND test_ducky)
 add_test(NAME validation_cloth_fine COMMAND test_cloth --gtest_filter=*Fine.*)
 add_test(NAME validation_dambreak_sensitivity COMMAND test_dambreak --gtest_filter=DamBreakFineSensitivity.*)
-set_tests_properties(validation_hydrostatic_fine validation_fluid_at_rest_fine validation_dambreak_fine validation_timeline_fine
+set_tests_properties(validation_hydrostatic_fine validation_fluid_at_rest_fine validation_taylor_green_fine validation_dambreak_fine validation_timeline_fine
   validation_dambreak_sensitivity validation_elastic_fine validation_candle_fine validation_rigid_fine
   validation_sand_fine validation_ducky_fine validation_cloth_fine PROPERTIES
   LABELS validation_fine
