@@ -71,6 +71,25 @@ usph_status summary(void* p, char* buf, uint32_t size) {
   return USPH_OK;
 }
 
+// DFSPH: the non-pressure accelerations compress the fluid by about |a| dt^2 / d in a step, which the
+// constant-density solve must remove; beyond a few times its tolerance its Jacobi iteration, which builds a deep
+// column's pressure slowly, leaves the bottom compressed and the column erupts (a 0.5 m column at rest with
+// water's viscosity, d = 2 cm: 48 J of kinetic energy after 0.1 s at dt = 0.01 s). So |a| dt^2 / d is kept at
+// most 10 x density_tolerance, |a| the largest non-pressure acceleration of the last step and at least
+// reference_gravity (the first step has none yet).
+double dfsph_compression_dt(const usph_pass_context& c) {
+  double a2 = 0.0;
+  for (int32_t i = 0; i < c.particle_count; ++i) {
+    if (usph::sdk::weight(c, i) == 0.0 || is_boundary(c, i)) continue;
+    double s = 0.0;
+    for (uint32_t a = 0; a < c.dimensions; ++a) s += c.acceleration[a][i] * c.acceleration[a][i];
+    if (std::isfinite(s)) a2 = std::max(a2, s);
+  }
+  const double accel = std::max(std::sqrt(a2), usph::sdk::get(c, reference_gravity, 0));
+  if (!(accel > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(10.0 * usph::sdk::get(c, density_tolerance, 0) * c.spacing / accel);
+}
+
 // Acoustic limit dt <= cfl h / (c + |v|max) and viscous limit dt <= 0.125 h^2 / nu (refdata/README.md).
 double max_dt(const usph_pass_context& c) {
   const double h = 0.5 * c.support;
@@ -84,8 +103,8 @@ double max_dt(const usph_pass_context& c) {
     numax = std::max(numax, std::max(usph::sdk::get(c, viscosity, i),
                                      usph::sdk::get(c, boundary_viscosity, i)));
   }
-  // DFSPH has no acoustic limit: the host's CFL bound on the velocity limits its step.
-  double dt = instance(c).dfsph ? std::numeric_limits<double>::infinity() : c.courant * h / (cmax + std::sqrt(vmax2));
+  // DFSPH has no acoustic limit: the host's CFL bound on the velocity limits its step, and the compression bound.
+  double dt = instance(c).dfsph ? dfsph_compression_dt(c) : c.courant * h / (cmax + std::sqrt(vmax2));
   if (numax > 0.0) dt = std::min(dt, 0.125 * h * h / numax);
   return dt;
 }

@@ -75,11 +75,12 @@ TEST(DfsphSolver, AStopAtMaxIterationsIsWarnedOncePerRun) {
 }
 
 // An error more than 10 x the tolerance after max_iterations is a blow-up: the step is rolled back and halved,
-// and when halving does not help the run stops with the diagnostic.
+// and when halving does not help the run stops with the diagnostic. (The tolerance also bounds the step, to
+// sqrt(10 x 1e-9 x d / g) = 6.4e-6 s here, so min_dt sits below it.)
 TEST(DfsphSolver, AnErrorFarAboveTheToleranceIsARolledBackStep) {
   auto r2 = validation::load(dambreak, 0.04, [](usph::host::SceneSpec& s) {
     with("water", {{"pressure_solver", "dfsph"}, {"density_tolerance", "1e-9"}, {"max_iterations", "2"}})(s);
-    s.min_dt = 1e-4;
+    s.min_dt = 1e-6;
   });
   r2->sim->setup();
   std::string what;
@@ -90,8 +91,39 @@ TEST(DfsphSolver, AnErrorFarAboveTheToleranceIsARolledBackStep) {
   }
   EXPECT_NE(what.find("unstable: DFSPH constant-density solve: mean error "), std::string::npos) << what;
   EXPECT_NE(what.find("is above 10 x its tolerance 1e-09"), std::string::npos) << what;
-  EXPECT_NE(what.find("fell below min_dt = 0.0001 s"), std::string::npos) << what;
+  EXPECT_NE(what.find("fell below min_dt = 1e-06 s"), std::string::npos) << what;
   EXPECT_GE(r2->sim->rejected_steps(), 1);
+}
+
+// The shipped hydrostatic column as a new user would try DFSPH: water's viscosity, no wall friction, the scene's
+// 10 frames per second. The step is bounded so the non-pressure accelerations compress by at most 10 x the density
+// tolerance per step (fluid README); without the bound the first step was the frame's 0.1 s and the column erupted.
+// It does not come to rest yet (issue 9: it sloshes at about a fifth of sqrt(gH)); this pins down that it holds.
+TEST(DfsphSolver, TheShippedColumnAtRestDoesNotErupt) {
+  auto r = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/hydrostatic2d.yaml", 0.02,
+                            [](usph::host::SceneSpec& s) {
+                              for (auto& b : s.behaviors)
+                                if (b.name == "water") {
+                                  b.node["pressure_solver"] = "dfsph";
+                                  b.node["viscosity"] = 1.0e-6;
+                                  b.node.remove("boundary_viscosity");
+                                  b.node.remove("artificial_viscosity");
+                                }
+                            });
+  r->sim->setup();
+  const auto& ps = r->sim->particles();
+  const int column = validation::set_index(*r->sim, "column");
+  double worst = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    r->sim->advance_to(0.1 * k);
+    for (int32_t i = 0; i < ps.size(); ++i)
+      if (ps.sets()[i] == column) worst = std::max(worst, std::hypot(ps.v(0)[i], ps.v(1)[i]));
+  }
+  const double scale = std::sqrt(9.81 * 1.0);
+  std::printf("hydrostatic2d.yaml with dfsph and water's viscosity, 2 s in %lld steps: largest speed %.3f m/s "
+              "(%.1f %% of sqrt(gH)); %s\n",
+              (long long)r->sim->steps(), worst, 100.0 * worst / scale, r->sim->behavior_summaries().c_str());
+  EXPECT_LT(worst, 0.5 * scale);
 }
 
 // Instances of one plugin are blended into one call, and an enum cannot be averaged: a scene error at the line.
