@@ -2,7 +2,8 @@
 # against a back wall on a rough floor, released at once. It slumps and spreads to a runout L_inf; experiments give
 # (L_inf - L0)/L0 = lambda a with lambda 1.2-1.8 (Lube et al. 2005, Lajeunesse et al. 2005), i.e. 2.4-3.6 at a = 2
 # (../shared/refdata/granular_column_collapse_scaling.csv). Dry sand: bulk density 1600 kg/m^3, friction angle 30 deg,
-# no cohesion; shear modulus 4e5 Pa (plugins/sand/README.md: max(1e5, 100 rho g H0)). The sand's pressure is the
+# no cohesion; shear modulus 4e5 Pa (plugins/sand/README.md: max(1e5, 100 rho g H0)). The walls are 4 cm thick, so
+# they hold at least two layers (the support's reach) at every spacing the granular_resolution study runs (to 16 mm). The sand's pressure is the
 # fluid behavior's (no viscosity of its own). Open out/granular_collapse/particles.pvd; colour by sand_yielding.
 scene:
   dimensions: 2
@@ -20,8 +21,8 @@ sets:
     shape: {box: {min: [0, 0], max: [0.1, 0.2]}}
     behaviors: [gravity, grains, grain_pressure]
   floor:
-    shape: {box: {min: [-0.024, -0.024], max: [0.6, 0]}}
+    shape: {box: {min: [-0.04, -0.04], max: [0.6, 0]}}
     boundary: true
   back_wall:
-    shape: {box: {min: [-0.024, 0], max: [0, 0.3]}}
+    shape: {box: {min: [-0.04, 0], max: [0, 0.3]}}
     boundary: true

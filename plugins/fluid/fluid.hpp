@@ -47,7 +47,8 @@ inline constexpr usph_property_desc properties[] = {
                              "wcsph|dfsph", 0),
     usph::sdk::real_property("density_tolerance",
                              "DFSPH: the constant-density solve stops when the mean density error is below this "
-                             "fraction of rho0",
+                             "fraction of rho0; the step is bounded so the non-pressure accelerations compress by at "
+                             "most 10 times this per step (|a| dt^2 / d)",
                              "1", 5.0e-4, 1.0e-9, 0.1),
     usph::sdk::real_property("divergence_tolerance",
                              "DFSPH: the divergence-free solve stops when the mean density change rate times dt is "

@@ -11,7 +11,8 @@ scene:
   periodic: {x: [0, 1], y: [0, 1]}
   output: {format: none}
 behaviors:
-  fluid: {plugin: fluid, rest_density: 1000, viscosity: 0.01, pressure_solver: dfsph, free_surface: false}
+  fluid: {plugin: fluid, rest_density: 1000, viscosity: 0.01, pressure_solver: dfsph, free_surface: false,
+          reference_gravity: 0}  # no gravity: the step is bounded by the flow's own accelerations
 sets:
   fluid:
     shape: {box: {min: [0, 0], max: [1, 1]}}
