@@ -436,6 +436,9 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   const double pmin[3] = {settings_.period_min[0], settings_.period_min[1], settings_.period_min[2]};
   const double plen[3] = {settings_.period_length[0], settings_.period_length[1], settings_.period_length[2]};
   const int32_t* pinned = store_.pins();
+  auto wrap = [&](int a, int32_t i) {
+    if (plen[a] > 0.0) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
+  };
   // Symplectic Euler: v += dt a, then x += dt v, for every unpinned particle of a non-boundary set.
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
     for (int a = 0; a < 3; ++a)
@@ -448,7 +451,7 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
         if (set_is_boundary_[size_t(set_of[i])] || pinned[i]) continue;
         v[a][i] += dt * acc[a][i];
         x[a][i] += dt * v[a][i];
-        if (plen[a] > 0.0) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
+        wrap(a, i);
       }
   });
   if (checking_) check_outputs(nullptr, -1, USPH_STAGE_INTEGRATE, 0, n);
@@ -458,11 +461,9 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   // particle past a periodic face, so positions are wrapped again: the grid's cells across the face assume them
   // inside the period.
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
-    for (int a = 0; a < dims; ++a) {
-      if (!(plen[a] > 0.0)) continue;
+    for (int a = 0; a < dims; ++a)
       for (int32_t i = r.begin(); i < r.end(); ++i)
-        if (!set_is_boundary_[size_t(set_of[i])]) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
-    }
+        if (!set_is_boundary_[size_t(set_of[i])]) wrap(a, i);
     for (int32_t i = r.begin(); i < r.end(); ++i) {
       if (!pinned[i]) continue;
       for (int a = 0; a < 3; ++a) {

@@ -75,17 +75,10 @@ usph_status summary(void* p, char* buf, uint32_t size) {
 // constant-density solve must remove; beyond a few times its tolerance its Jacobi iteration, which builds a deep
 // column's pressure slowly, leaves the bottom compressed and the column erupts (a 0.5 m column at rest with
 // water's viscosity, d = 2 cm: 48 J of kinetic energy after 0.1 s at dt = 0.01 s). So |a| dt^2 / d is kept at
-// most 10 x density_tolerance, |a| the largest non-pressure acceleration of the last step and at least
-// reference_gravity (the first step has none yet).
-double dfsph_compression_dt(const usph_pass_context& c) {
-  double a2 = 0.0;
-  for (int32_t i = 0; i < c.particle_count; ++i) {
-    if (usph::sdk::weight(c, i) == 0.0 || is_boundary(c, i)) continue;
-    double s = 0.0;
-    for (uint32_t a = 0; a < c.dimensions; ++a) s += c.acceleration[a][i] * c.acceleration[a][i];
-    if (std::isfinite(s)) a2 = std::max(a2, s);
-  }
-  const double accel = std::max(std::sqrt(a2), usph::sdk::get(c, reference_gravity, 0));
+// most 10 x density_tolerance, |a| the largest non-pressure acceleration of the last step (amax2 its square) and at
+// least reference_gravity (the first step has none yet).
+double dfsph_compression_dt(const usph_pass_context& c, double amax2) {
+  const double accel = std::max(std::sqrt(amax2), usph::sdk::get(c, reference_gravity, 0));
   if (!(accel > 0.0)) return std::numeric_limits<double>::infinity();
   return std::sqrt(10.0 * usph::sdk::get(c, density_tolerance, 0) * c.spacing / accel);
 }
@@ -93,18 +86,22 @@ double dfsph_compression_dt(const usph_pass_context& c) {
 // Acoustic limit dt <= cfl h / (c + |v|max) and viscous limit dt <= 0.125 h^2 / nu (refdata/README.md).
 double max_dt(const usph_pass_context& c) {
   const double h = 0.5 * c.support;
-  double vmax2 = 0.0, cmax = 0.0, numax = 0.0;
+  double vmax2 = 0.0, amax2 = 0.0, cmax = 0.0, numax = 0.0;
   for (int32_t i = 0; i < c.particle_count; ++i) {
     if (usph::sdk::weight(c, i) == 0.0 || is_boundary(c, i)) continue;
-    double v2 = 0.0;
-    for (uint32_t a = 0; a < c.dimensions; ++a) v2 += c.velocity[a][i] * c.velocity[a][i];
+    double v2 = 0.0, a2 = 0.0;
+    for (uint32_t a = 0; a < c.dimensions; ++a) {
+      v2 += c.velocity[a][i] * c.velocity[a][i];
+      a2 += c.acceleration[a][i] * c.acceleration[a][i];
+    }
     vmax2 = std::max(vmax2, v2);
+    if (std::isfinite(a2)) amax2 = std::max(amax2, a2);
     cmax = std::max(cmax, sound_speed(c, i));
     numax = std::max(numax, std::max(usph::sdk::get(c, viscosity, i),
                                      usph::sdk::get(c, boundary_viscosity, i)));
   }
   // DFSPH has no acoustic limit: the host's CFL bound on the velocity limits its step, and the compression bound.
-  double dt = instance(c).dfsph ? dfsph_compression_dt(c) : c.courant * h / (cmax + std::sqrt(vmax2));
+  double dt = instance(c).dfsph ? dfsph_compression_dt(c, amax2) : c.courant * h / (cmax + std::sqrt(vmax2));
   if (numax > 0.0) dt = std::min(dt, 0.125 * h * h / numax);
   return dt;
 }

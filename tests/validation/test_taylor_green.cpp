@@ -87,11 +87,13 @@ TEST(TaylorGreen, DfsphFollowsTheExactDecayWithinOnePercentOverItsFirstTwentieth
 
 // The criterion: within 5 % of the reference over the first time constant (50 x 50 and 100 x 100).
 TEST(TaylorGreenFine, DfsphFollowsTheExactDecayWithinFivePercentOverTheFirstTimeConstant) {
+  const auto rows = reference();
+  ASSERT_GE(rows.size(), 7u) << "the reference file's rows to t = 0.6 s";
   for (const double spacing : {0.02, 0.01}) {
     const Decay d = run(spacing, 0.63);
     const std::string what = "dfsph, d = " + std::to_string(spacing);
     report(what.c_str(), d, 10);
-    for (const auto& [t, ke] : reference())
+    for (const auto& [t, ke] : rows)
       if (t <= 0.63 + 1e-9) {
         EXPECT_NEAR(d.at(t) / ke, 1.0, 0.05) << "d = " << spacing << ", t = " << t;
       }
