@@ -68,6 +68,7 @@ void Simulation::plan_blend() {
     Call& c = *calls_[ci];
     const uint32_t P = c.desc->property_count;
     c.set_potential.assign(sets_.size(), 0);
+    c.set_instances.assign(sets_.size(), 0);
     c.property_dynamic.assign(P, 0);
     c.dynamic = c.per_particle = c.potentially_active = false;
     for (size_t s = 0; s < sets_.size(); ++s)
@@ -80,6 +81,8 @@ void Simulation::plan_blend() {
         }
         const bool can = u.track ? track_can_be_positive(*u.track) : u.weight > 0.0;
         if (can && sets_[s].populated()) c.set_potential[s] = 1, c.potentially_active = true;
+        const auto bit = std::find(c.instances.begin(), c.instances.end(), u.instance) - c.instances.begin();
+        if (can && bit < 64) c.set_instances[s] |= uint64_t(1) << bit;
       }
     for (int ii : c.instances) {
       const BehaviorInstance& inst = instances_[size_t(ii)];

@@ -75,6 +75,9 @@ int Simulation::add_behavior(const usph_behavior_desc* desc, const std::string& 
 int Simulation::add_instance(const std::string& name, int call, std::vector<std::array<double, 3>> values) {
   if (values.size() != calls_.at(size_t(call))->desc->property_count)
     throw std::invalid_argument("instance '" + name + "': wrong number of property values");
+  // ABI 1.6's set_instances has a bit per instance of a behavior.
+  if (calls_[size_t(call)]->instances.size() >= 64)
+    throw std::invalid_argument("instance '" + name + "': a behavior can have at most 64 instances");
   instances_.push_back(BehaviorInstance{name, call, std::move(values)});
   calls_[size_t(call)]->instances.push_back(int(instances_.size()) - 1);
   return int(instances_.size()) - 1;

@@ -104,6 +104,8 @@ void Simulation::refresh_views() {
       x.wide_neighbor_offsets = c.wide_offsets.data();
       x.wide_neighbors = c.wide_neighbors.data();
     }
+    x.set_instances = c.set_instances.empty() ? nullptr : c.set_instances.data();
+    x.instance_count = uint32_t(c.instances.size());
     x.cluster_offsets = c.cluster_offsets.data();
     x.cluster_members = c.cluster_members.data();
     x.cluster_set = c.cluster_set.data();

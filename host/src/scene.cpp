@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -501,9 +502,14 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   s.period_length = scene.period_length;
   auto sim = std::make_unique<core::Simulation>(s);
   std::vector<int> instance_of(scene.behaviors.size());
+  std::map<int, int> instances_per_call;
   for (size_t b = 0; b < scene.behaviors.size(); ++b) {
     const BehaviorSpec& bs = scene.behaviors[b];
     const int call = sim->add_behavior(&bs.loaded->desc, bs.loaded->file.string());
+    if (++instances_per_call[call] > 64)
+      throw SceneError(scene.file.string() + ":" + std::to_string(bs.pos.line) + ":" + std::to_string(bs.pos.column) +
+                       ": error: behavior '" + bs.name + "' is the 65th instance of plugin behavior '" +
+                       bs.loaded->desc.id + "' (expected at most 64 per scene: merge instances with equal properties)");
     instance_of[b] = sim->add_instance(bs.name, call, bs.values);
     for (size_t k = 0; k < bs.tracks.size(); ++k)
       if (bs.tracks[k]) sim->set_property_track(instance_of[b], uint32_t(k), *bs.tracks[k]);

@@ -27,8 +27,9 @@ struct Entry {
   double own[3], other[3];  // X_ij in the owner's frame, X_ji in the partner's
 };
 
-// Neighbors j of a capturing particle i that it may bond to: within the support, carrying elastic weight, and solid
-// (staying so) or capturing too.
+// Neighbors j of a capturing particle i that it may bond to: within the support, carrying elastic weight, of a set
+// that shares an elastic instance with i's (one body per instance: ABI 1.6), and solid (staying so) or capturing
+// too.
 template <class F>
 void each_candidate(const usph_pass_context& ctx, const std::vector<int8_t>& change, int32_t i, F&& f) {
   const int32_t* solid = usph::sdk::data(ctx, state);
@@ -36,7 +37,8 @@ void each_candidate(const usph_pass_context& ctx, const std::vector<int8_t>& cha
     const int32_t j = ctx.neighbors[n];
     double r2 = 0.0;
     for (uint32_t a = 0; a < ctx.dimensions; ++a) r2 += usph::sdk::delta(ctx, int(a), i, j) * usph::sdk::delta(ctx, int(a), i, j);
-    if (r2 >= ctx.support * ctx.support || usph::sdk::weight(ctx, j) == 0.0) continue;
+    if (r2 >= ctx.support * ctx.support || usph::sdk::weight(ctx, j) == 0.0 || !usph::sdk::share_instance(ctx, i, j))
+      continue;
     if ((solid[j] && change[size_t(j)] != dropping) || change[size_t(j)] == capturing) f(j);
   }
 }

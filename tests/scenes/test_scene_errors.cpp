@@ -140,6 +140,7 @@ const std::vector<std::string> error_scenes = {
     "gltf_unknown_animation",        // the animation names of the file listed
     "gltf_in_2d",                    // a glTF shape is 3D
     "skin_without_gltf",             // skin: true moves a glTF shape only
+    "too_many_instances",            // a 65th instance of one plugin behavior (ABI 1.6 gives each a bit)
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -183,4 +183,26 @@ TEST(SdkWrap, WrapsIntoThePeriodicIntervalAsTheHostDoes) {
   EXPECT_DOUBLE_EQ(usph::sdk::wrap(c, 0, 1.5), 1.5);
 }
 
+// ABI 1.6's set_instances, through usph::sdk::share_instance: true where the two particles' sets list a common
+// instance, false where they list only different ones; true from an older host's smaller context or a NULL array
+// (which cannot tell instances apart, so every instance counts as one).
+TEST(SdkShareInstance, ComparesTheSetsInstanceBitsOnlyFromAContextThatHasThem) {
+  const uint64_t masks[3] = {0x1, 0x2, 0x3};  // set 0: instance 0; set 1: instance 1; set 2: both
+  const int32_t set_of[3] = {0, 1, 2};
+  usph_pass_context c{};
+  c.struct_size = sizeof(usph_pass_context);
+  c.set_index = set_of;
+  c.set_instances = masks;
+  c.instance_count = 2;
+  EXPECT_TRUE(usph::sdk::share_instance(c, 0, 0));
+  EXPECT_FALSE(usph::sdk::share_instance(c, 0, 1));
+  EXPECT_TRUE(usph::sdk::share_instance(c, 0, 2));
+  EXPECT_TRUE(usph::sdk::share_instance(c, 1, 2));
+  c.struct_size = uint32_t(offsetof(usph_pass_context, set_instances));
+  EXPECT_TRUE(usph::sdk::share_instance(c, 0, 1));
+  c.struct_size = sizeof(usph_pass_context);
+  c.set_instances = nullptr;
+  EXPECT_TRUE(usph::sdk::share_instance(c, 0, 1));
+}
+
 }  // namespace

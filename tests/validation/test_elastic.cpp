@@ -401,3 +401,60 @@ TEST(ElasticContact, BlockDroppedOnAFloorRestsOnItWithTheContactBehavior) {
   EXPECT_GT(deepest - floor_top, 0.5 * d);
   EXPECT_LT(speed, 1e-3);
 }
+
+namespace {
+// Bonds of set a's particles to particles of set b, and the distance between the two sets' centres of mass along x.
+struct Parting {
+  int crossing_bonds = 0;
+  double separation = 0.0, worst_speed_change = 0.0;
+};
+Parting parting(const usph::core::Simulation& sim, double v0) {
+  const auto& ps = sim.particles();
+  const auto& bonds = ps.channel(*ps.find("elastic_bonds"));
+  const int left = validation::set_index(sim, "left");
+  const double* m = ps.channel(ps.mass).reals();
+  Parting p;
+  double M[2] = {0, 0}, X[2] = {0, 0};
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    const int s = ps.sets()[i] == left ? 0 : 1;
+    M[s] += m[i], X[s] += m[i] * ps.x(0)[i];
+    p.worst_speed_change = std::max(p.worst_speed_change, std::hypot(ps.v(0)[i] - (s ? v0 : -v0), ps.v(1)[i]));
+    for (int32_t e = bonds.offsets()[size_t(i)]; e < bonds.offsets()[size_t(i) + 1]; ++e)
+      p.crossing_bonds += ps.sets()[bonds.ints()[e]] != ps.sets()[i];
+  }
+  p.separation = X[1] / M[1] - X[0] / M[0];
+  return p;
+}
+}  // namespace
+
+// Bonds form per elastic instance (ABI 1.6's set_instances): two touching rubber blocks thrown apart at 0.5 m/s each
+// part freely when they are two instances (no bond crosses the seam, every velocity stays at +-0.5 m/s to 1e-9 m/s,
+// the centres part by 1 m/s x 0.1 s) and stay one body when both sets use one instance (bonds cross the seam, and
+// the centres part by the bar's stretch alone, about 1 cm, under a third of the free flight's 0.1 m).
+TEST(ElasticTransitions, BondsFormWithinAnInstanceNotAcrossInstances) {
+  const double v0 = 0.5, t = 0.1;
+  for (const bool same : {false, true}) {
+    auto run = validation::load(scenes + "elastic_two_blocks_parting.yaml", 0.01, [&](usph::host::SceneSpec& s) {
+      if (same) s.sets[1].behaviors[0].name = "rubber";
+    });
+    auto& sim = *run->sim;
+    sim.setup();
+    const Parting start = parting(sim, v0);
+    sim.advance_to(t);
+    const Parting end = parting(sim, v0);
+    std::printf("two blocks, %s: %d bonds across the seam at setup, %d at %.1f s; centres %.4f -> %.4f m apart "
+                "(free flight: +%.3f m); largest velocity change %.2e m/s\n",
+                same ? "one instance" : "two instances", start.crossing_bonds, end.crossing_bonds, t,
+                start.separation, end.separation, 2 * v0 * t, end.worst_speed_change);
+    if (same) {
+      EXPECT_GT(start.crossing_bonds, 0);
+      EXPECT_EQ(end.crossing_bonds, start.crossing_bonds);
+      EXPECT_LT(end.separation - start.separation, 2 * v0 * t / 3);
+    } else {
+      EXPECT_EQ(start.crossing_bonds, 0);
+      EXPECT_EQ(end.crossing_bonds, 0);
+      EXPECT_LT(end.worst_speed_change, 1e-9);
+      EXPECT_NEAR(end.separation - start.separation, 2 * v0 * sim.time(), 1e-9);
+    }
+  }
+}

@@ -21,7 +21,9 @@
  * wide_support_factor with usph_pass_context.wide_support, wide_neighbor_offsets and wide_neighbors (a second, longer
  * neighbor list between a behavior's sets and the others: control particles); 1.5 appends
  * usph_behavior_desc.boundary_lists (boundary particles listed against the behavior's sets: a wall that takes its
- * pressure from the fluid beside it). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
+ * pressure from the fluid beside it); 1.6 appends usph_pass_context.set_instances and instance_count (which of the
+ * behavior's instances each set lists, so one merged call can keep apart bodies of different instances). A 1.0
+ * plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -68,7 +70,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 5
+#define USPH_ABI_MINOR 6
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -263,6 +265,15 @@ typedef struct usph_pass_context {
   usph_real wide_support;
   const int32_t* wide_neighbor_offsets;
   const int32_t* wide_neighbors;
+
+  /* 1.6: per set (set_count entries), bit k set when the set lists the k-th instance of this behavior (in the
+   * scene's order) with a weight that can be positive; instance_count instances, at most 64 (the scene refuses
+   * more). The instances of one behavior run as one merged call with the summed weight; this tells them apart where
+   * it matters: elastic bonds form only between particles whose sets share an instance, so two touching bodies of
+   * different materials stay two bodies. Read it through usph::sdk::share_instance, which checks struct_size. */
+  const uint64_t* set_instances;
+  uint32_t instance_count;
+  uint32_t reserved2;
 } usph_pass_context;
 
 typedef usph_status (*usph_kernel_fn)(const usph_pass_context* ctx);

@@ -210,6 +210,15 @@ inline bool pinned(const usph_pass_context& ctx, int32_t i) {
   return ctx.struct_size >= offsetof(usph_pass_context, pinned) + sizeof(ctx.pinned) && ctx.pinned && ctx.pinned[i];
 }
 
+// Whether the sets of particles i and j list a common instance of this behavior (ABI 1.6): two bodies of different
+// instances, run in one merged call, are told apart by it. True from an older host's smaller context, which cannot
+// tell (every instance then counts as one).
+inline bool share_instance(const usph_pass_context& ctx, int32_t i, int32_t j) {
+  if (ctx.struct_size < offsetof(usph_pass_context, set_instances) + sizeof(ctx.set_instances) || !ctx.set_instances)
+    return true;
+  return (ctx.set_instances[ctx.set_index[i]] & ctx.set_instances[ctx.set_index[j]]) != 0;
+}
+
 // Calls f(i, w) for the particles of the kernel's range that carry this behavior (weight w > 0): pair-pass
 // contract item 1 (boundary particles always have weight 0).
 template <class F>
