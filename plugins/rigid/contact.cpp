@@ -29,21 +29,41 @@ struct Spring {
 
 bool is_wall(const usph_pass_context& ctx, int32_t j) { return ctx.set_is_boundary[ctx.set_index[j]] != 0; }
 
-// Whether j is a particle of another rigid body.
-bool other_body(const usph_pass_context& ctx, int32_t i, int32_t j) {
-  return !is_wall(ctx, j) && usph::sdk::weight(ctx, j) > 0.0 && ctx.set_index[j] != ctx.set_index[i];
+// A particle j of another body that i may touch: its weight in the behavior that makes it a body (this one, or the
+// other of rigid and contact) and that behavior's contact properties. w = 0: not a partner.
+struct Partner {
+  double w = 0.0, mu = 0.0, e = 0.0, c = 0.0;
+};
+
+// The other behavior's presence at j, when it was written this step (else j does not carry it).
+template <bool Rigid>
+Partner other_presence(const usph_pass_context& ctx, int32_t j) {
+  const auto h = Rigid ? contact_presence : rigid_presence;
+  auto at = [&](uint32_t c) { return usph::sdk::data(ctx, h, c)[j]; };
+  if (at(1) != ctx.time || !(at(0) > 0.0)) return {};
+  return {at(0), at(2), at(3), at(4)};
 }
 
-Spring spring(const usph_pass_context& ctx, int32_t i, int32_t j) {
+// Particle j of another set that carries this behavior, or the other one (a rigid body and a contact set touch).
+template <bool Rigid>
+Partner partner_of(const usph_pass_context& ctx, int32_t i, int32_t j) {
+  if (is_wall(ctx, j) || ctx.set_index[j] == ctx.set_index[i]) return {};
+  if (const double w = usph::sdk::weight(ctx, j); w > 0.0)
+    return {w, usph::sdk::get(ctx, friction, j), usph::sdk::get(ctx, restitution, j), usph::sdk::get(ctx, contact_speed, j)};
+  return other_presence<Rigid>(ctx, j);
+}
+
+// Both sides' mean properties (i's alone against a wall, j < 0); symmetric in i and j, so the pair force is too.
+Spring spring(const usph_pass_context& ctx, int32_t i, int32_t j, const Partner& pj) {
   const bool wall = j < 0;
-  auto mean = [&](usph::sdk::ScalarProperty h) {
-    return wall ? usph::sdk::get(ctx, h, i) : 0.5 * (usph::sdk::get(ctx, h, i) + usph::sdk::get(ctx, h, j));
+  auto mean = [&](usph::sdk::ScalarProperty h, double other) {
+    return wall ? usph::sdk::get(ctx, h, i) : 0.5 * (usph::sdk::get(ctx, h, i) + other);
   };
   const double mi = ctx.mass[i], m = wall ? mi : mi * ctx.mass[j] / (mi + ctx.mass[j]);
-  const double c = mean(contact_speed), e = mean(restitution), d = ctx.spacing;
+  const double c = mean(contact_speed, pj.c), e = mean(restitution, pj.e), d = ctx.spacing;
   const double k = m * c * c / (d * d), le = std::log(e);
   const double zeta = -le / std::sqrt(M_PI * M_PI + le * le);
-  return {k, 2.0 * zeta * std::sqrt(k * m), mean(friction)};
+  return {k, 2.0 * zeta * std::sqrt(k * m), mean(friction, pj.mu)};
 }
 
 Eigen::Vector3d velocity(const usph_pass_context& ctx, int32_t i) {
@@ -88,14 +108,16 @@ Eigen::Vector3d advanced(const Spring& p, double delta, const Eigen::Vector3d& n
   return xi;
 }
 
-// Calls f(j, n, r) for each particle j of another body that i touches now (r < d).
-template <class F>
+// Calls f(j, partner, n, r) for each particle j of another body that i touches now (r < d).
+template <bool Rigid, class F>
 void each_body_contact(const usph_pass_context& ctx, int32_t i, F&& f) {
   usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
-    if (r <= 0.0 || r >= ctx.spacing || !other_body(ctx, i, j)) return;
+    if (r <= 0.0 || r >= ctx.spacing) return;
+    const Partner pj = partner_of<Rigid>(ctx, i, j);
+    if (!(pj.w > 0.0)) return;
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
     for (size_t a = 0; a < x.size(); ++a) n(Eigen::Index(a)) = x[a] / r;
-    f(j, n, r);
+    f(j, pj, n, r);
   });
 }
 
@@ -140,28 +162,45 @@ void clear_contacts(const usph_pass_context& ctx) {
   }
 }
 
+template <bool Rigid>
+void publish_presence(const usph_pass_context& ctx) {
+  const auto h = Rigid ? rigid_presence : contact_presence;
+  for (int32_t i = ctx.begin; i < ctx.end; ++i) {
+    usph::sdk::data(ctx, h, 0)[i] = usph::sdk::weight(ctx, i);
+    usph::sdk::data(ctx, h, 1)[i] = ctx.time;
+    usph::sdk::data(ctx, h, 2)[i] = usph::sdk::get(ctx, friction, i);
+    usph::sdk::data(ctx, h, 3)[i] = usph::sdk::get(ctx, restitution, i);
+    usph::sdk::data(ctx, h, 4)[i] = usph::sdk::get(ctx, contact_speed, i);
+  }
+}
+
+template <bool Rigid>
 void contact_forces(const usph_pass_context& ctx) {
   const usph::kernels::Kernel kernel = usph::sdk::kernel_of(ctx);
   int32_t* count = usph::sdk::data(ctx, contacts);
-  for (int32_t i = ctx.begin; i < ctx.end; ++i) count[i] = 0;
+  // Both behaviors share contact_count: each clears only the particles it carries, or that neither carries.
+  for (int32_t i = ctx.begin; i < ctx.end; ++i)
+    if (usph::sdk::weight(ctx, i) > 0.0 || !(other_presence<Rigid>(ctx, i).w > 0.0)) count[i] = 0;
   usph::sdk::for_each_weighted(ctx, [&](int32_t i, double wi) {
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
     const Eigen::Vector3d vi = velocity(ctx, i);
-    each_body_contact(ctx, i, [&](int32_t j, const Eigen::Vector3d& n, double r) {
-      const Eigen::Vector3d f =
-          contact_force(spring(ctx, i, j), ctx.spacing - r, n, vi - velocity(ctx, j), pair_shear(ctx, i, slot_of(ctx, i, j)));
+    each_body_contact<Rigid>(ctx, i, [&](int32_t j, const Partner& pj, const Eigen::Vector3d& n, double r) {
+      const Eigen::Vector3d f = contact_force(spring(ctx, i, j, pj), ctx.spacing - r, n, vi - velocity(ctx, j),
+                                              pair_shear(ctx, i, slot_of(ctx, i, j)));
       if (f.isZero()) return;
-      total += usph::sdk::pair_weight(wi, usph::sdk::weight(ctx, j)) * f;
+      total += usph::sdk::pair_weight(wi, pj.w) * f;
       ++count[i];
     });
     if (const Wall w = wall_of(ctx, kernel, i); w.near && w.distance < ctx.spacing) {
-      const Eigen::Vector3d f = contact_force(spring(ctx, i, -1), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i));
+      const Eigen::Vector3d f =
+          contact_force(spring(ctx, i, -1, {}), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i));
       if (!f.isZero()) total += wi * f, ++count[i];
     }
     for (uint32_t a = 0; a < ctx.dimensions; ++a) ctx.acceleration[a][i] += total(a) / ctx.mass[i];
   });
 }
 
+template <bool Rigid>
 void update_contact_history(const usph_pass_context& ctx) {
   const usph::kernels::Kernel kernel = usph::sdk::kernel_of(ctx);
   usph::sdk::for_each_weighted(ctx, [&](int32_t i, double) {
@@ -169,11 +208,11 @@ void update_contact_history(const usph_pass_context& ctx) {
     Eigen::Vector3d xis[slots];
     uint32_t used = 0;
     const Eigen::Vector3d vi = velocity(ctx, i);
-    each_body_contact(ctx, i, [&](int32_t j, const Eigen::Vector3d& n, double r) {
+    each_body_contact<Rigid>(ctx, i, [&](int32_t j, const Partner& pj, const Eigen::Vector3d& n, double r) {
       if (used == slots) return;
       const Eigen::Vector3d xi = pair_shear(ctx, i, slot_of(ctx, i, j));
       partners[used] = j;
-      xis[used++] = advanced(spring(ctx, i, j), ctx.spacing - r, n, vi - velocity(ctx, j), xi, ctx.dt);
+      xis[used++] = advanced(spring(ctx, i, j, pj), ctx.spacing - r, n, vi - velocity(ctx, j), xi, ctx.dt);
     });
     for (uint32_t s = 0; s < slots; ++s) {
       usph::sdk::data(ctx, partner, s)[i] = s < used ? partners[s] : -1;
@@ -182,9 +221,16 @@ void update_contact_history(const usph_pass_context& ctx) {
     const Wall w = wall_of(ctx, kernel, i);
     Eigen::Vector3d xi = Eigen::Vector3d::Zero();
     if (w.near && w.distance < ctx.spacing)
-      xi = advanced(spring(ctx, i, -1), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i), ctx.dt);
+      xi = advanced(spring(ctx, i, -1, {}), ctx.spacing - w.distance, w.normal, vi, wall_xi(ctx, i), ctx.dt);
     for (uint32_t a = 0; a < 3; ++a) usph::sdk::data(ctx, wall_shear, a)[i] = xi(a);
   });
 }
+
+template void publish_presence<true>(const usph_pass_context&);
+template void publish_presence<false>(const usph_pass_context&);
+template void contact_forces<true>(const usph_pass_context&);
+template void contact_forces<false>(const usph_pass_context&);
+template void update_contact_history<true>(const usph_pass_context&);
+template void update_contact_history<false>(const usph_pass_context&);
 
 }  // namespace usph_rigid

@@ -44,10 +44,12 @@ double max_dt(const usph_pass_context& ctx) {
 
 constexpr usph_pass_desc passes[] = {
     usph::sdk::pass("clear_contacts", USPH_PASS_PARTICLE, USPH_STAGE_SETUP, &usph::sdk::kernel<&clear_contacts>),
-    usph::sdk::pass("contact", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&contact_forces>),
+    usph::sdk::pass("presence", USPH_PASS_PARTICLE, USPH_STAGE_BEGIN, &usph::sdk::kernel<&publish_presence<true>>),
+    usph::sdk::pass("contact", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&contact_forces<true>>),
     usph::sdk::pass("body_forces", USPH_PASS_CLUSTER, USPH_STAGE_CLUSTERS, &usph::sdk::kernel<&sum_forces>),
     usph::sdk::pass("rigid_motion", USPH_PASS_CLUSTER, USPH_STAGE_INTEGRATE, &usph::sdk::kernel<&move_rigidly>),
-    usph::sdk::pass("contact_history", USPH_PASS_PAIR, USPH_STAGE_END, &usph::sdk::kernel<&update_contact_history>),
+    usph::sdk::pass("contact_history", USPH_PASS_PAIR, USPH_STAGE_END,
+                    &usph::sdk::kernel<&update_contact_history<true>>),
 };
 
 constexpr usph_behavior_desc make_rigid() {
@@ -56,7 +58,7 @@ constexpr usph_behavior_desc make_rigid() {
       "Rigid bodies from particles, one per set (Lenaerts & Dutre 2009 Fig. 3c; methods brief sec. 9): F = sum w m a "
       "and tau = sum w (x - c) x m a over the body's particles, v += dt F/M, L += dt tau, omega = R I0^-1 R^T L, "
       "q <- exp(omega dt) q, particles moved to c + R r0 with v + omega x R r0 (blended by weight). Contact with "
-      "other bodies and static boundaries: spring-dashpot with Coulomb friction and tangential history (Cundall & "
+      "other bodies, sets carrying contact and static boundaries: spring-dashpot with Coulomb friction and tangential history (Cundall & "
       "Strack 1979), k = m_eff (contact_speed/d)^2. dt <= courant h / contact_speed. Fluids see the particles as "
       "moving boundaries and push back through them. Failure modes: a body thinner than two particles can be "
       "tunnelled through; bodies lighter than about a tenth of the fluid's density are unstable (explicit coupling).",
@@ -73,8 +75,10 @@ constexpr usph_behavior_desc make_rigid() {
 
 constexpr usph_pass_desc contact_passes[] = {
     usph::sdk::pass("clear_contacts", USPH_PASS_PARTICLE, USPH_STAGE_SETUP, &usph::sdk::kernel<&clear_contacts>),
-    usph::sdk::pass("contact", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&contact_forces>),
-    usph::sdk::pass("contact_history", USPH_PASS_PAIR, USPH_STAGE_END, &usph::sdk::kernel<&update_contact_history>),
+    usph::sdk::pass("presence", USPH_PASS_PARTICLE, USPH_STAGE_BEGIN, &usph::sdk::kernel<&publish_presence<false>>),
+    usph::sdk::pass("contact", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&contact_forces<false>>),
+    usph::sdk::pass("contact_history", USPH_PASS_PAIR, USPH_STAGE_END,
+                    &usph::sdk::kernel<&update_contact_history<false>>),
 };
 
 // The rigid behavior's contact alone, for solids without their own (an elastic body is a set that carries it).
@@ -82,11 +86,11 @@ constexpr usph_behavior_desc make_contact() {
   usph_behavior_desc d = usph::sdk::behavior(
       "contact", "1.0.0",
       "Contact through the particles for solids without their own (elastic bodies): a particle of a set that carries "
-      "contact touches static boundaries (one smooth wall) and the particles of other sets that carry contact, "
-      "closer than the spacing d; spring-dashpot with Coulomb friction and tangential history (Cundall & Strack "
+      "contact touches static boundaries (one smooth wall) and the particles of rigid bodies and of other sets that "
+      "carry contact, closer than the spacing d; spring-dashpot with Coulomb friction and tangential history (Cundall & Strack "
       "1979), k = m_eff (contact_speed/d)^2, the same law as rigid's. dt <= courant h / contact_speed. Particles "
       "of one set never touch each other. Failure modes: a set that also carries rigid is pushed twice; bodies "
-      "thinner than two particles can be tunnelled through; rigid bodies are not partners (only other contact sets).",
+      "thinner than two particles can be tunnelled through.",
       contact_properties, contact_channels, contact_passes);
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   return d;

@@ -44,6 +44,7 @@ inline constexpr auto contact_speed = usph::sdk::scalar_handle(properties, "cont
 // Tangential contact history: up to `slots` partners per particle, each with its accumulated shear displacement.
 inline constexpr uint32_t slots = 8;
 inline constexpr uint32_t kept = USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT;
+inline constexpr uint32_t presence_components = 5;
 
 #define USPH_CONTACT_CHANNELS                                                                                          \
   usph::sdk::channel("contact_partner", "contact partners of the tangential history (-1: free slot)", "1",             \
@@ -58,7 +59,13 @@ inline constexpr uint32_t kept = USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPU
   usph::sdk::channel("contact_wall_shear", "accumulated tangential displacement of the contact with static "           \
                      "boundaries", "m", USPH_CHANNEL_REAL, 3, kept),                                                    \
   usph::sdk::channel("contact_count", "contacts of this particle: other bodies' particles it touches, plus 1 when "   \
-                     "it touches a static boundary", "1", USPH_CHANNEL_INT32, 1, 0u)
+                     "it touches a static boundary", "1", USPH_CHANNEL_INT32, 1, 0u),                                  \
+  /* What each behavior tells the other of its particles, so that rigid bodies and contact sets touch: written in */ \
+  /* the begin stage of every step the behavior is active, stamped with the step's time (an older stamp: absent). */ \
+  usph::sdk::channel("rigid_presence", "rigid weight, the step time it was written at, friction, restitution, "       \
+                     "contact_speed", "1", USPH_CHANNEL_REAL, presence_components, kept, -1.0),                         \
+  usph::sdk::channel("contact_presence", "contact weight, the step time it was written at, friction, restitution, "   \
+                     "contact_speed", "1", USPH_CHANNEL_REAL, presence_components, kept, -1.0)
 
 inline constexpr usph_channel_desc contact_channels[] = {USPH_CONTACT_CHANNELS};
 inline constexpr usph_channel_desc channels[] = {
@@ -75,12 +82,17 @@ inline constexpr usph::sdk::ChannelHandle<usph_real> shear[3] = {
     usph::sdk::channel_handle<usph_real>(channels, "contact_shear_z")};
 inline constexpr auto wall_shear = usph::sdk::channel_handle<usph_real>(channels, "contact_wall_shear");
 inline constexpr auto contacts = usph::sdk::channel_handle<int32_t>(channels, "contact_count");
+inline constexpr auto rigid_presence = usph::sdk::channel_handle<usph_real>(channels, "rigid_presence");
+inline constexpr auto contact_presence = usph::sdk::channel_handle<usph_real>(channels, "contact_presence");
 // contact.cpp serves both behaviors with rigid's handles: the contact tables are the rigid tables' first entries.
 static_assert(usph::sdk::scalar_handle(contact_properties, "contact_speed").index == contact_speed.index &&
               usph::sdk::scalar_handle(contact_properties, "friction").index == friction.index &&
               usph::sdk::scalar_handle(contact_properties, "restitution").index == restitution.index);
 static_assert(usph::sdk::channel_handle<int32_t>(contact_channels, "contact_count").index == contacts.index &&
-              usph::sdk::channel_handle<usph_real>(contact_channels, "contact_wall_shear").index == wall_shear.index);
+              usph::sdk::channel_handle<usph_real>(contact_channels, "contact_wall_shear").index == wall_shear.index &&
+              usph::sdk::channel_handle<usph_real>(contact_channels, "rigid_presence").index == rigid_presence.index &&
+              usph::sdk::channel_handle<usph_real>(contact_channels, "contact_presence").index ==
+                  contact_presence.index);
 
 // The state of one body: committed at the end of each accepted step, `next` written by the integrate pass.
 struct Motion {
@@ -117,9 +129,14 @@ void capture_body(const usph_pass_context& ctx, int32_t k);
 // Cluster passes: force and torque (clusters stage), the body's step and the rigid projection (integrate stage).
 void sum_forces(const usph_pass_context& ctx);
 void move_rigidly(const usph_pass_context& ctx);
-// Pair passes: contact forces (forces stage) and the tangential history of accepted steps (end stage).
+// Pair passes: contact forces (forces stage) and the tangential history of accepted steps (end stage), for the rigid
+// behavior (Rigid) or the contact behavior; publish_presence (begin stage) fills the behavior's presence channel.
 void clear_contacts(const usph_pass_context& ctx);
+template <bool Rigid>
+void publish_presence(const usph_pass_context& ctx);
+template <bool Rigid>
 void contact_forces(const usph_pass_context& ctx);
+template <bool Rigid>
 void update_contact_history(const usph_pass_context& ctx);
 
 }  // namespace usph_rigid

@@ -239,3 +239,43 @@ TEST(RigidFloatingFine, BoxesFloatAtTheArchimedesDraftFine) {
   floats_at_the_archimedes_draft(800, 0.01);
   neutral_box_stays(0.01);
 }
+
+// A rigid body and a set carrying `contact` (an elastic block) touch: thrown at each other at 0.5 m/s with nothing
+// else between them, they bounce apart. Total momentum stays at 0 to 1e-9 of one body's, no particle of one comes
+// within half a spacing of the other's, and at 0.4 s (long after the contact) both centres move apart, each at least
+// 0.1 m/s (restitution 0.5 of the contact law; the block keeps some of it as vibration).
+TEST(RigidContact, ARigidBodyAndAnElasticContactSetBounceApart) {
+  auto run = validation::load(scenes + "rigid_meets_elastic.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const auto& ps = sim.particles();
+  const int box = validation::set_index(sim, "box");
+  const double* m = ps.channel(ps.mass).reals();
+  auto centre_velocity = [&](bool of_box) {
+    double M = 0.0, p = 0.0;
+    for (int32_t i = 0; i < ps.size(); ++i)
+      if ((ps.sets()[i] == box) == of_box) M += m[i], p += m[i] * ps.v(0)[i];
+    return p / M;
+  };
+  double M_box = 0.0, worst_momentum = 0.0, closest = INFINITY;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == box) M_box += m[i];
+  for (int k = 1; k <= 400; ++k) {
+    sim.advance_to(0.001 * k);
+    double px = 0.0, py = 0.0;
+    for (int32_t i = 0; i < ps.size(); ++i) px += m[i] * ps.v(0)[i], py += m[i] * ps.v(1)[i];
+    worst_momentum = std::max(worst_momentum, std::hypot(px, py));
+    for (int32_t i = 0; i < ps.size(); ++i)
+      for (int32_t j = 0; j < ps.size(); ++j)
+        if (ps.sets()[i] == box && ps.sets()[j] != box)
+          closest = std::min(closest, std::hypot(ps.x(0)[i] - ps.x(0)[j], ps.x(1)[i] - ps.x(1)[j]));
+  }
+  const double v_box = centre_velocity(true), v_block = centre_velocity(false);
+  std::printf("rigid box meets rubber block: %lld steps, closest pair %.3f d, largest |momentum| %.2e of M v, centre "
+              "velocities at 0.4 s: box %.4f m/s, block %.4f m/s\n", static_cast<long long>(sim.steps()),
+              closest / 0.01, worst_momentum / (M_box * 0.5), v_box, v_block);
+  EXPECT_LT(worst_momentum, 1e-9 * M_box * 0.5);
+  EXPECT_GT(closest, 0.5 * 0.01);
+  EXPECT_LT(v_box, -0.1);
+  EXPECT_GT(v_block, 0.1);
+}
