@@ -68,8 +68,9 @@ inline constexpr usph_channel_desc channels[] = {
     usph::sdk::channel("elastic_correction", "corrected-gradient matrix L = (sum_j V0_j grad W0_ij X_ij^T)^-1", "1",
                        USPH_CHANNEL_REAL, 9, kept),
     usph::sdk::channel("elastic_state", "1: solid (holds a rest neighborhood); 2: bonded but its bonds span too "
-                       "little (|L| over 4 times a full lattice's), so it carries no stress of its own; 0: not solid",
-                       "1", USPH_CHANNEL_INT32, 1, USPH_CHANNEL_PERSISTENT),
+                       "little (|L| over 4 times a full lattice's) or are fewer than a lattice corner's, so it "
+                       "carries no stress of its own; 0: not solid", "1", USPH_CHANNEL_INT32, 1,
+                       USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("elastic_plastic_strain", "plastic strain in the rest frame (3x3, row-major)", "1",
                        USPH_CHANNEL_REAL, 9, USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("elastic_strain", "elastic strain S - I - eps_p of the step's start, in the rest frame; the "
@@ -189,6 +190,7 @@ struct BodySums {
 struct Instance {
   bool warned_no_lists = false;
   double lattice_correction = 0.0;  // |L|_2 of a particle inside a full lattice (0: not computed yet)
+  int corner_bonds = 0;             // bonds of a lattice corner (with lattice_correction): fewer carry no stress
   BodySums bodies;
   // Checkpoints (ABI 1.3): the warning flag; the lattice value is recomputed and the body sums are per step.
   void save(usph::sdk::StateWriter& w) const { w.put(uint8_t(warned_no_lists)); }

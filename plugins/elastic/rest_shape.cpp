@@ -98,15 +98,19 @@ double lattice_correction(const usph_pass_context& ctx, const usph::kernels::Ker
   const int reach = int(std::ceil(ctx.support / ctx.spacing));
   const double volume = std::pow(ctx.spacing, D);
   Mat<D> M = Mat<D>::Zero();
+  int corner = 0;
   for (int a = -reach; a <= reach; ++a)
     for (int b = -reach; b <= reach; ++b)
       for (int c = (D == 3 ? -reach : 0); c <= (D == 3 ? reach : 0); ++c) {
         Vec<D> X;
         X(0) = a * ctx.spacing, X(1) = b * ctx.spacing;
         if constexpr (D == 3) X(2) = c * ctx.spacing;
-        if (X.norm() > 0.0 && X.norm() < ctx.support) M += volume * rest_gradient<D>(k, X) * X.transpose();
+        if (!(X.norm() > 0.0 && X.norm() < ctx.support)) continue;
+        M += volume * rest_gradient<D>(k, X) * X.transpose();
+        corner += a >= 0 && b >= 0 && c >= 0;
       }
   inst->lattice_correction = spectral_norm<D>(M.inverse());
+  inst->corner_bonds = corner;
   return inst->lattice_correction;
 }
 
@@ -189,11 +193,16 @@ void transition(const usph_pass_context& ctx, std::vector<int8_t>& change) {
   }
   const usph::kernels::Kernel k = usph::sdk::kernel_of(ctx);
   const double limit = max_correction_ratio * lattice_correction<D>(ctx, k);
+  const int corner = static_cast<Instance*>(ctx.instance)->corner_bonds;
+  const auto B = usph::sdk::data(ctx, bonds);
+  // A particle needs both a bond set that spans (|L| within the limit) and at least a lattice corner's bonds: a
+  // 3D rim particle left with 5-6 of them passed the |L| test and, carrying stress, jumped to 3 m/s in one frame.
   for (int32_t i = 0; i < ctx.particle_count; ++i) {
     if (!touched[size_t(i)] || !solid[i]) continue;
     const Mat<D> L = correction_matrix<D>(ctx, k, i);
     store<D>(ctx, correction, i, L);
-    solid[i] = spectral_norm<D>(L) <= limit ? solid_state : degenerate_state;
+    const bool spans = spectral_norm<D>(L) <= limit && B.count(i) >= corner;
+    solid[i] = spans ? solid_state : degenerate_state;
   }
   cache_bond_gradients<D>(ctx, k);
 }
