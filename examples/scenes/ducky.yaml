@@ -1,14 +1,11 @@
-# The rubber duck (Lenaerts & Dutre 2009, Fig. 7), 2D: red resin (700 kg/m^3) fills a duck-shaped mould (a body disc
-# and a head disc; the mould is a block whose points the duck's sets hold are left out, README "Scenes"). The resin
-# hardens from 0.4 to 0.8 s (fluid -> elastic by weight tracks), the mould below its parting line is let go at 1.2 s
-# (`pinned: {until: 1.2}`) and dissolves into weightless grains, the duck drops 0.5 m into a tank of water, floats (it is lighter), and
-# turns back to liquid resin from 4.5 to 5 s, which spreads on the water. Not as in the paper: the resin starts in
-# the mould (no pour from a column), and the mould dissolves into grains that the
-# duck pushes aside. Open out/ducky/particles.pvd; colour by
-# weight.elastic or set_index.
+# The rubber duck (Lenaerts & Dutre 2009, Fig. 7), 2D. A block of red resin (700 kg/m^3) slumps into a funnel and
+# runs down a sprue into a duck-shaped cavity (a body disc and a head disc cut out of the mould block). It hardens
+# from 1.4 to 1.8 s (fluid -> elastic by weight tracks); at 2 s the mould's two lower halves slide apart, the duck
+# drops 0.5 m into a tank of water, floats (it is lighter), and turns back to liquid resin from 5 to 5.5 s, which
+# spreads on the water. Open out/ducky/particles.pvd; colour by weight.elastic or set_index.
 scene:
   dimensions: 2
-  end: 6
+  end: 6.5
   fps: 25
   particle_spacing: 0.01
   max_speed: 8              # m/s: the drop reaches about 3.5; faster means the run blew up
@@ -20,39 +17,55 @@ behaviors:
   rubber: {plugin: elastic, youngs_modulus: 2.0e5, poisson_ratio: 0.3, rest_density: 700, damping: 20}
   touch: {plugin: contact, friction: 0}     # a greased mould: with friction the cast duck sticks in it
 sets:
-  duck_body:
-    shape: {sphere: {center: [0, 0.96], radius: 0.08}}
+  # The resin: 272 particles, about what the cavity holds below the sprue (267), slumping into the funnel.
+  resin:
+    shape: {box: {min: [-0.03, 1.26], max: [0.13, 1.43]}}
     behaviors:
       - gravity
-      - touch
-      - {use: resin, weight: [[0.4, 1], [0.8, 0], [4.5, 0], [5.0, 1]]}
-      - {use: rubber, weight: [[0.4, 0], [0.8, 1], [4.5, 1], [5.0, 0]]}
-  duck_head:
-    shape: {sphere: {center: [0.06, 1.07], radius: 0.045}}
-    behaviors:
-      - gravity
-      - touch
-      - {use: resin, weight: [[0.4, 1], [0.8, 0], [4.5, 0], [5.0, 1]]}
-      - {use: rubber, weight: [[0.4, 0], [0.8, 1], [4.5, 1], [5.0, 0]]}
-  # The mould below the parting line through the head's centre (above it the cavity only widens downward, so the
-  # duck can drop out), held until 1.2 s, then loose grains that fall with it.
-  mould_bottom:
-    shape: {box: {min: [-0.14, 0.84], max: [0.16, 1.07]}}
-    density: 2000
-    pinned: {until: 1.2}
-    # Released, the grains are weightless and only pushed aside by the duck (contact): heavy grains falling with
-    # it squeezed the water against the floor, or each other into the tank's corners, until the run blew up. They
-    # do not see the water, nor it them.
-    interacts_with: [duck_body, duck_head, mould_bottom, mould_top, tank]
-    behaviors: [touch]
+      - {use: resin, weight: [[1.4, 1], [1.8, 0], [5.0, 0], [5.5, 1]]}
+      - {use: rubber, weight: [[1.4, 0], [1.8, 1], [5.0, 1], [5.5, 0]]}
+      - {use: touch, weight: [[1.4, 0], [1.8, 1], [5.0, 1], [5.5, 0]]}
+  # The mould above the parting line through the head's centre (the cavity only widens downward from there, so the
+  # duck can drop out), with the sprue: it stays.
   mould_top:
-    shape: {box: {min: [-0.14, 1.07], max: [0.16, 1.15]}}
+    shape:
+      box: {min: [-0.14, 1.06], max: [0.16, 1.15]}
+      cut: [{sphere: {center: [0.05, 1.06], radius: 0.045}}, {box: {min: [0.03, 1.06], max: [0.07, 1.15]}}]
+    boundary: true
+  # The funnel over the sprue: two straight walls at 45 degrees, two particle layers each (a lattice cut would make a
+  # staircase whose steps hold a film of resin back).
+  funnel_left:
+    shape: {sheet: {origin: [0.025, 1.155], u: [-1, 1], size: 0.3}}
+    boundary: true
+  funnel_left_outer:
+    shape: {sheet: {origin: [0.01793, 1.14793], u: [-1, 1], size: 0.3}}
+    boundary: true
+  funnel_right:
+    shape: {sheet: {origin: [0.075, 1.155], u: [1, 1], size: 0.3}}
+    boundary: true
+  funnel_right_outer:
+    shape: {sheet: {origin: [0.08207, 1.14793], u: [1, 1], size: 0.3}}
+    boundary: true
+  # The mould below the parting line, in two halves that slide apart from 2 to 2.5 s at 0.4 m/s.
+  mould_left:
+    shape:
+      box: {min: [-0.14, 0.84], max: [0.01, 1.06]}
+      cut: [{sphere: {center: [0, 0.96], radius: 0.08}}, {sphere: {center: [0.05, 1.06], radius: 0.045}}]
     density: 2000
-    pinned: true
+    kinematic: {offset: ["-0.4 * (abs(t - 2) - abs(t - 2.5) + 0.5) / 2", "0"]}
+    interacts_with: [resin, mould_left, mould_right, mould_top]
+    behaviors: [touch]
+  mould_right:
+    shape:
+      box: {min: [0.01, 0.84], max: [0.16, 1.06]}
+      cut: [{sphere: {center: [0, 0.96], radius: 0.08}}, {sphere: {center: [0.05, 1.06], radius: 0.045}}]
+    density: 2000
+    kinematic: {offset: ["0.4 * (abs(t - 2) - abs(t - 2.5) + 0.5) / 2", "0"]}
+    interacts_with: [resin, mould_left, mould_right, mould_top]
     behaviors: [touch]
   water:
     shape: {box: {min: [-0.6, 0], max: [0.6, 0.3]}}
-    interacts_with: [water, duck_body, duck_head, mould_top, tank]
+    interacts_with: [water, resin, tank]
     behaviors: [gravity, water]
   tank:
     shape: {box: {min: [-0.6, 0], max: [0.6, 1.4]}, hollow: true, layers: 2, open_top: true}

@@ -238,8 +238,8 @@ int cmd_check(const std::string& file, const std::vector<std::string>& extra) {
   sim->prepare();
   std::cout << file << ": ok: " << scene.dimensions << "D, " << sim->particles().size() << " particles in "
             << scene.sets.size() << " sets, " << scene.behaviors.size() << " behaviors, end " << scene.end << " s\n";
-  std::cout << "  particles per set (hollow boxes with an open top counted whole): " << host::particle_budget(scene)
-            << "\n";
+  std::cout << "  particles per set (hollow boxes with an open top, and cut shapes, counted whole): "
+            << host::particle_budget(scene) << "\n";
   return 0;
 }
 

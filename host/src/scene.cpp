@@ -94,7 +94,7 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
 
 ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   p.expect_map(n, "'shape'");
-  p.check_keys(n, {"box", "sphere", "sheet", "tube", "gltf", "hollow", "layers", "open_top"}, "'shape'");
+  p.check_keys(n, {"box", "sphere", "sheet", "tube", "gltf", "hollow", "layers", "open_top", "cut"}, "'shape'");
   ShapeSpec sh;
   sh.pos = Parser::pos(n);
   const bool box = bool(n["box"]), sphere = bool(n["sphere"]), sheet = bool(n["sheet"]), tube = bool(n["tube"]);
@@ -105,9 +105,10 @@ ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
     if (sheet) parse_sheet(p, n["sheet"], dims, sh);
     else if (tube) parse_tube(p, n["tube"], dims, sh);
     else parse_gltf_shape(p, n["gltf"], dims, sh);
-    for (const char* key : {"hollow", "layers", "open_top"})
+    for (const char* key : {"hollow", "layers", "open_top", "cut"})
       if (n[key])
-        p.fail(n[key], std::string("'") + key + "' is for boxes; " +
+        p.fail(n[key], std::string("'") + key +
+                           (key == std::string("cut") ? "' is for boxes and spheres; " : "' is for boxes; ") +
                            (gltf ? "a glTF shape is the inside of its mesh" : "a sheet or tube is one particle thick"));
     return sh;
   }
@@ -133,6 +134,16 @@ ShapeSpec parse_shape(const Parser& p, const YAML::Node& n, int dims) {
   if (sh.hollow && sh.kind != ShapeSpec::Kind::box) p.fail(n["hollow"], "'hollow' is supported for boxes only");
   if (n["layers"]) sh.layers = int(p.number_in(n["layers"], "layers", 1, 8, false, "an integer from 1 to 8"));
   if (n["open_top"]) sh.open_top = p.boolean(n["open_top"], "open_top");
+  if (const YAML::Node c = n["cut"]) {
+    if (!c.IsSequence() || c.size() == 0)
+      p.fail(c, "expected a sequence of boxes and spheres for 'cut' (each {box: {min, max}} or {sphere: {center, "
+                "radius}}), got " + (c.IsSequence() ? std::string("an empty sequence") : Parser::describe(c)));
+    for (const YAML::Node& e : c) {
+      p.expect_map(e, "an entry of 'cut'");
+      p.check_keys(e, {"box", "sphere"}, "an entry of 'cut'");
+      sh.cuts.push_back(parse_shape(p, e, dims));
+    }
+  }
   return sh;
 }
 
@@ -425,6 +436,24 @@ void resolve_scene(SceneSpec& scene, PluginLoader& loader) {
   check_enum_agreement(p, scene);
 }
 
+namespace {
+// Whether x lies in one of the shape's cuts (their boundary included).
+bool in_cut(const ShapeSpec& sh, const std::array<double, 3>& x, int dims) {
+  for (const ShapeSpec& c : sh.cuts) {
+    bool inside = true;
+    double r2 = 0.0;
+    for (int a = 0; a < dims; ++a) {
+      const size_t k = size_t(a);
+      if (c.kind == ShapeSpec::Kind::box) inside = inside && x[k] >= c.min[k] && x[k] <= c.max[k];
+      else r2 += (x[k] - c.center[k]) * (x[k] - c.center[k]);
+    }
+    if (c.kind == ShapeSpec::Kind::sphere) inside = r2 <= c.radius * c.radius;
+    if (inside) return true;
+  }
+  return false;
+}
+}  // namespace
+
 std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, double d) {
   if (sh.kind == ShapeSpec::Kind::sheet || sh.kind == ShapeSpec::Kind::tube) return sample_sheet(sh, dims, d);
   if (sh.kind == ShapeSpec::Kind::gltf) return sample_gltf(sh, d);
@@ -461,6 +490,7 @@ std::vector<std::array<double, 3>> sample_shape(const ShapeSpec& sh, int dims, d
           if (inside) continue;
           if (sh.open_top && x[1] > sh.max[1]) continue;
         }
+        if (in_cut(sh, x, dims)) continue;
         out.push_back(x);
       }
   return out;
@@ -530,7 +560,8 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
                            std::to_string(ss.shape.pos.column) + ": error: ";
     if (sampled.empty())
       throw SceneError(at + "the shape of set '" + ss.name + "' holds no particle at particle_spacing " +
-                       std::to_string(scene.spacing) + " m");
+                       std::to_string(scene.spacing) + " m" +
+                       (ss.shape.cuts.empty() ? "" : " (its 'cut' leaves out every point)"));
     const auto points = ss.overlaps ? sampled : occupied.keep_free(sampled);
     if (points.empty())
       throw SceneError(at + "the shape of set '" + ss.name + "' lies wholly inside earlier sets (a set keeps only the "

@@ -50,6 +50,9 @@ struct ShapeSpec {
   std::shared_ptr<const SkinnedMesh> skin;
   double skin_scale = 1.0, skin_time = 0.0;
   bool skin_rest = false;  // the set moves with the skin: its lattice is the bind pose's (set with kinematic skin)
+  // `cut: [shape, ...]` on a box or sphere: boxes and spheres whose points (boundary included) are left out, e.g. a
+  // mould's cavity or a hole in a container's floor.
+  std::vector<ShapeSpec> cuts;
   SourcePos pos;
 };
 

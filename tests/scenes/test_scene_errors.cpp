@@ -141,6 +141,10 @@ const std::vector<std::string> error_scenes = {
     "gltf_in_2d",                    // a glTF shape is 3D
     "skin_without_gltf",             // skin: true moves a glTF shape only
     "too_many_instances",            // a 65th instance of one plugin behavior (ABI 1.6 gives each a bit)
+    "shape_cut_not_a_sequence",      // cut: one mapping instead of a sequence of shapes
+    "shape_cut_entry_not_box_or_sphere",  // a sheet among the cuts
+    "shape_cut_on_sheet",            // a sheet is one particle thick: nothing to cut
+    "shape_cut_whole_shape",         // a cut that leaves out every point
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};
@@ -182,7 +186,7 @@ TEST(SceneCheck, ValidSceneExits0AndSummarises) {
   EXPECT_EQ(r.status, 0) << r.output;
   // 0.4 x 0.3 m at 0.1 m spacing: 4 x 3 lattice points.
   EXPECT_EQ(r.output, "gravity_block.yaml: ok: 2D, 12 particles in 1 sets, 1 behaviors, end 0.5 s\n"
-                      "  particles per set (hollow boxes with an open top counted whole): block 12; memory about 6 kB "
+                      "  particles per set (hollow boxes with an open top, and cut shapes, counted whole): block 12; memory about 6 kB "
                       "(about 500 B per particle)\n");
 }
 

@@ -92,3 +92,24 @@ TEST(SetMotion, PinsReleasedAtTheirTimeLetTheBlockFallFromRest) {
     EXPECT_NEAR(y0[size_t(ps.ids()[i])] - ps.x(1)[i], drop, 9.81 * t * dt);
   }
 }
+
+// `cut` on a shape: the 20 x 20 points of a 0.2 m box at d = 1 cm lose the 80 inside a 5 cm disc at its centre and
+// the 10 inside a 2 x 5 cm box at its top-left corner (boundaries included); no kept point lies in either.
+TEST(ShapeCut, LeavesOutThePointsInsideItsBoxesAndSpheres) {
+  usph::host::ShapeSpec sh;
+  sh.kind = usph::host::ShapeSpec::Kind::box;
+  sh.min = {0.0, 0.0, 0.0}, sh.max = {0.2, 0.2, 0.0};
+  EXPECT_EQ(usph::host::sample_shape(sh, 2, 0.01).size(), 400u);
+  usph::host::ShapeSpec disc, corner;
+  disc.kind = usph::host::ShapeSpec::Kind::sphere;
+  disc.center = {0.1, 0.1, 0.0}, disc.radius = 0.05;
+  corner.kind = usph::host::ShapeSpec::Kind::box;
+  corner.min = {-1.0, 0.15, 0.0}, corner.max = {0.02, 1.0, 0.0};
+  sh.cuts = {disc, corner};
+  const auto kept = usph::host::sample_shape(sh, 2, 0.01);
+  EXPECT_EQ(kept.size(), 400u - 80u - 10u);
+  for (const auto& p : kept) {
+    EXPECT_GT(std::hypot(p[0] - 0.1, p[1] - 0.1), 0.05);
+    EXPECT_FALSE(p[0] <= 0.02 && p[1] >= 0.15);
+  }
+}
