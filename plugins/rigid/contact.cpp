@@ -1,6 +1,7 @@
 // Contact through the particles: linear spring-dashpots with Coulomb friction and tangential history after Cundall &
-// Strack 1979 (Geotechnique 29, 47-65), for a rigid particle i against
-//  - another rigid body's particle j closer than the spacing d (pairwise, along n = x_ij / r, overlap d - r);
+// Strack 1979 (Geotechnique 29, 47-65), for a particle i of a rigid body or a contact set against
+//  - a particle j of another body closer than the spacing d (pairwise, along n = x_ij / r, overlap d - r): another
+//    set carrying this behavior or the other of rigid and contact (their presence channels, written each step);
 //  - a static boundary, as one smooth wall: normal n = the direction of sum_j W(r_ij) x_ij over the boundary
 //    neighbors within H, distance s = min_j x_ij . n (exact above a flat lattice wall whatever the lateral offset,
 //    where pairwise contacts would make a washboard of its particles), but no less than the nearest boundary
@@ -49,7 +50,8 @@ template <bool Rigid>
 Partner partner_of(const usph_pass_context& ctx, int32_t i, int32_t j) {
   if (is_wall(ctx, j) || ctx.set_index[j] == ctx.set_index[i]) return {};
   if (const double w = usph::sdk::weight(ctx, j); w > 0.0)
-    return {w, usph::sdk::get(ctx, friction, j), usph::sdk::get(ctx, restitution, j), usph::sdk::get(ctx, contact_speed, j)};
+    return {w, usph::sdk::get(ctx, friction, j), usph::sdk::get(ctx, restitution, j),
+            usph::sdk::get(ctx, contact_speed, j)};
   return other_presence<Rigid>(ctx, j);
 }
 
