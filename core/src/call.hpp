@@ -38,7 +38,8 @@ struct Simulation::Call {
   bool dynamic = false;             // a weight or property of its instances is keyframed
   bool per_particle = false;        // a track is driven by a channel: blend per particle
   std::vector<uint8_t> set_potential;  // per set: could carry weight
-  std::vector<uint64_t> set_instances;  // per set: bit k for c.instances[k] when the set's use of it could carry weight
+  // Per set: bit k for instances[k] when the set's use of it could carry weight (ABI 1.6 set_instances).
+  std::vector<uint64_t> set_instances;
   std::vector<uint8_t> property_dynamic;  // per property: keyframed or differing between instances/sets
   bool has_pair = false;     // a pair pass after setup: the host builds neighbor lists every step
   bool setup_lists = false;  // a pair pass or a hook in setup, which sees every particle's list
