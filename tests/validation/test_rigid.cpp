@@ -250,8 +250,10 @@ TEST(RigidContact, ARigidBodyAndAnElasticContactSetBounceApart) {
   sim.setup();
   const auto& ps = sim.particles();
   const int box = validation::set_index(sim, "box");
-  const double* m = ps.channel(ps.mass).reals();
+  // Fetched after each advance: sorting swaps a channel's buffer.
+  auto masses = [&]() { return ps.channel(ps.mass).reals(); };
   auto centre_velocity = [&](bool of_box) {
+    const double* m = masses();
     double M = 0.0, p = 0.0;
     for (int32_t i = 0; i < ps.size(); ++i)
       if ((ps.sets()[i] == box) == of_box) M += m[i], p += m[i] * ps.v(0)[i];
@@ -259,9 +261,10 @@ TEST(RigidContact, ARigidBodyAndAnElasticContactSetBounceApart) {
   };
   double M_box = 0.0, worst_momentum = 0.0, closest = INFINITY;
   for (int32_t i = 0; i < ps.size(); ++i)
-    if (ps.sets()[i] == box) M_box += m[i];
+    if (ps.sets()[i] == box) M_box += masses()[i];
   for (int k = 1; k <= 400; ++k) {
     sim.advance_to(0.001 * k);
+    const double* m = masses();
     double px = 0.0, py = 0.0;
     for (int32_t i = 0; i < ps.size(); ++i) px += m[i] * ps.v(0)[i], py += m[i] * ps.v(1)[i];
     worst_momentum = std::max(worst_momentum, std::hypot(px, py));
