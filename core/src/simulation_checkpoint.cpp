@@ -11,7 +11,7 @@
 namespace usph::core {
 
 namespace {
-constexpr uint32_t core_state_version = 2;
+constexpr uint32_t core_state_version = 3;
 constexpr const char* core_state_tag = "usph core state";
 
 std::string plain(double v) {
@@ -39,6 +39,8 @@ std::string Simulation::save_state() const {
   w.put(time_);
   w.put(steps_);
   w.put(rejected_);
+  w.put(attempts_);
+  w.put(attempts_seen_);
   w.put(last_dt_);
   w.put(uint32_t(last_limit_));
   w.put(next_global_id_);
@@ -143,6 +145,9 @@ void Simulation::restore(std::string_view bytes) {
     time_ = r.get<double>("the time");
     steps_ = r.get<int64_t>("the step count");
     rejected_ = r.get<int64_t>("the rejected steps");
+    attempts_ = r.get<uint64_t>("the recent attempts");
+    attempts_seen_ = r.get<int32_t>("the recent attempt count");
+    if (attempts_seen_ < 0 || attempts_seen_ > 64) differs("its recent attempt count " + std::to_string(attempts_seen_) + " is not 0-64");
     last_dt_ = r.get<double>("the last dt");
     const uint32_t limit = r.get<uint32_t>("the last dt limit");
     if (limit > uint32_t(DtLimit::emitter)) differs("its dt limit code " + std::to_string(limit) + " is unknown");

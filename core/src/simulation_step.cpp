@@ -1,6 +1,7 @@
 // Simulation: the per-step pipeline (neighbors, stages, dt, integration, rollback).
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -613,6 +614,7 @@ void Simulation::step(double limit) {
     const bool ok = !failure_->failed && integrate_and_check(dt, bad, what, non_finite);
     if (failure_->failed && what.empty()) what = failure_text();
     if (ok) {
+      note_attempt(false, what, bad);
       checking_ = false;
       run_stage(USPH_STAGE_END);
       time_ = dt == limit ? time_ + limit : time_ + dt;
@@ -623,6 +625,7 @@ void Simulation::step(double limit) {
     }
     ++rejected_;
     ++rejections;
+    note_attempt(true, what, bad);
     cap = 0.5 * dt;
     if (non_finite) {
       if (checking_ && producer_->found) {
@@ -658,6 +661,22 @@ void Simulation::step(double limit) {
   }
   stepping_seconds_ += seconds_since(t0);
   if (observer_) observer_();
+}
+
+// The retry halves only the step that failed; if the limits then let dt grow back to where it fails again, the run
+// spirals, most of its work thrown away. Past the share allowed it is called unstable.
+void Simulation::note_attempt(bool rejected, const std::string& what, int32_t particle) {
+  attempts_ = (attempts_ << 1) | uint64_t(rejected);
+  attempts_seen_ = std::min(attempts_seen_ + 1, 64);
+  if (!rejected || attempts_seen_ < 64) return;
+  const int count = std::popcount(attempts_);
+  if (count <= settings_.max_rejected_share * 64.0) return;
+  checking_ = false;
+  std::ostringstream os;
+  os << "unstable: " << count << " of the last 64 attempted steps were rejected (the last: " << what
+     << "); the step the run's limits allow keeps failing (last accepted dt = " << last_dt_
+     << " s), so lower cfl or max_dt";
+  stop(os.str(), particle);
 }
 
 bool Simulation::advance_to(double t) {

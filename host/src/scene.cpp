@@ -20,7 +20,7 @@ namespace {
 void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
   p.expect_map(s, "'scene'");
   p.check_keys(s, {"dimensions", "end", "fps", "particle_spacing", "support_factor", "kernel", "max_dt", "min_dt", "cfl",
-                   "max_speed", "max_particles", "periodic", "output", "render", "plugin_paths"},
+                   "max_speed", "max_rejected_share", "max_particles", "periodic", "output", "render", "plugin_paths"},
                "'scene'");
   const YAML::Node dims = p.required(s, "dimensions", "'scene'");
   const double d = p.number(dims, "dimensions");
@@ -66,6 +66,9 @@ void parse_settings(const Parser& p, const YAML::Node& s, SceneSpec& scene) {
   }
   if (s["max_speed"])
     scene.max_speed = p.number_in(s["max_speed"], "max_speed", 0.0, 1e8, true, "a speed in m/s > 0 (a faster particle means the run blew up)");
+  if (s["max_rejected_share"])
+    scene.max_rejected_share = p.number_in(s["max_rejected_share"], "max_rejected_share", 0.0, 1.0, true,
+                                           "a share in (0, 1] of the last 64 attempted steps (1: never stop for rejections)");
   if (const YAML::Node per = s["periodic"]) {
     p.expect_map(per, "'periodic'");
     p.check_keys(per, {"x", "y", "z"}, "'periodic'");
@@ -526,6 +529,7 @@ std::unique_ptr<core::Simulation> build_simulation(const SceneSpec& scene) {
   s.min_dt = scene.min_dt;
   s.cfl = scene.cfl;
   s.max_speed = scene.max_speed;
+  s.max_rejected_share = scene.max_rejected_share;
   s.check_passes = scene.check_passes;
   s.check_writes = scene.check_writes;
   s.period_min = scene.period_min;

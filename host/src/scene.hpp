@@ -181,6 +181,7 @@ struct SceneSpec {
   double min_dt = 1e-9;
   double cfl = 0.25;
   double max_speed = 0.0;
+  double max_rejected_share = 0.25;
   double max_particles = 0.0;  // 0: bounded by the machine's memory only
   SourcePos fps_pos, max_particles_pos;
   std::array<double, 3> period_min{}, period_length{};

@@ -109,14 +109,18 @@ TEST(PluginFailure, ScatteringKernelIsStoppedByTheWriteCheckNamingParticleAndCha
 class NanFixture : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(loader.load(file).ok()); }
-  void build(double nan_time, bool persistent, bool in_integrate = false, bool check_passes = false) {
+  void build(double nan_time, bool persistent, bool in_integrate = false, bool check_passes = false,
+             double unstable_above_dt = 0.0, double max_rejected_share = 0.25) {
     SimulationSettings s;
     s.check_passes = check_passes;
+    s.max_dt = 1e-3;
+    s.max_rejected_share = max_rejected_share;
     sim = std::make_unique<Simulation>(s);
     set = sim->add_set("nan_blob", false);
     const int call = sim->add_behavior(&loader.find("abi_nan")->desc, file);
     sim->use(set, sim->add_instance("poison", call,
-                                    {{nan_time, 0.0, 0.0}, {persistent ? 1.0 : 0.0, 0.0, 0.0}, {in_integrate ? 1.0 : 0.0, 0.0, 0.0}}));
+                                    {{nan_time, 0.0, 0.0}, {persistent ? 1.0 : 0.0, 0.0, 0.0}, {in_integrate ? 1.0 : 0.0, 0.0, 0.0},
+                                     {unstable_above_dt, 0.0, 0.0}}));
     sim->add_particles(set, lattice(4, 0.01), {0.01, 0.0, 0.0});
     sim->setup();
   }
@@ -168,6 +172,29 @@ TEST_F(NanFixture, PersistentNanInIntegrateStopsWhenDtIs64TimesSmaller) {
       << what;
   // The unchecked first attempt, the checked one that names the pass, then halvings down to 1/64 of its dt.
   EXPECT_EQ(sim->rejected_steps(), 8);
+}
+
+// A step that fails whenever dt > 3e-4 s while max_dt lets it grow back to 1e-3 s each step: every accepted step
+// (2.5e-4 s) costs two rejected attempts. After 64 attempts, 43 of them rejected, the run is called unstable.
+TEST_F(NanFixture, ARunRejectingMostOfItsStepsStopsAsUnstable) {
+  build(1e9, true, false, false, 3e-4);
+  const std::string what = error_of(*sim, 1.0);
+  EXPECT_NE(what.find("unstable: 43 of the last 64 attempted steps were rejected (the last: "), std::string::npos) << what;
+  EXPECT_NE(what.find("the step the run's limits allow keeps failing (last accepted dt = 0.00024975 s), so lower cfl or "
+                      "max_dt"),
+            std::string::npos)
+      << what;
+  EXPECT_EQ(sim->rejected_steps(), 43);
+  EXPECT_EQ(sim->steps(), 21);  // 21 + 43 = 64 attempts
+}
+
+// With max_rejected_share 1 the same run spirals to its end (the old behavior, for those who want it).
+TEST_F(NanFixture, ARejectedShareOfOneNeverStopsARun) {
+  build(1e9, true, false, false, 3e-4, 1.0);
+  EXPECT_EQ(error_of(*sim, 0.05), "");
+  EXPECT_EQ(sim->time(), 0.05);
+  EXPECT_GT(sim->steps(), 64);
+  EXPECT_GT(sim->rejected_steps(), sim->steps());  // most attempts rejected, and it still ran to the end
 }
 
 TEST_F(NanFixture, OneNanAttemptIsRejectedAndTheRetryRecovers) {

@@ -145,6 +145,7 @@ const std::vector<std::string> error_scenes = {
     "shape_cut_entry_not_box_or_sphere",  // a sheet among the cuts
     "shape_cut_on_sheet",            // a sheet is one particle thick: nothing to cut
     "shape_cut_whole_shape",         // a cut that leaves out every point
+    "max_rejected_share_zero",       // the rejected share that stops a run is in (0, 1]
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

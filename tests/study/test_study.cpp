@@ -105,7 +105,8 @@ TEST(Study, UnstableSettingIsRecordedWithItsDiagnosticAndTheStudyGoesOn) {
     if (t[i][cfl] == "4.0") {
       EXPECT_EQ(t[i][status], "unstable");
       EXPECT_NE(t[i][diag].find("simulation stopped at t = "), std::string::npos) << t[i][diag];
-      EXPECT_NE(t[i][diag].find("fell below min_dt"), std::string::npos) << t[i][diag];
+      // It blows up step after step: most of its recent attempts are rejected before dt reaches min_dt.
+      EXPECT_NE(t[i][diag].find("of the last 64 attempted steps were rejected"), std::string::npos) << t[i][diag];
     } else {
       EXPECT_EQ(t[i][status], "stable") << t[i][diag];
       EXPECT_TRUE(t[i][diag].empty());

@@ -39,6 +39,9 @@ struct SimulationSettings {
   double min_dt = 1e-9;  // s: the floor below which a run stops
   double cfl = 0.25;     // Courant factor for the advective, acoustic and force limits
   double max_speed = 0.0;  // m/s; > 0: a faster particle marks the step as blown up (rolled back, retried)
+  // A run that rejects more than this share of its last 64 attempted steps is unstable and stops: the step its
+  // limits allow keeps blowing up, and halving it only for the retry lets it grow back (1: never stop for this).
+  double max_rejected_share = 0.25;
   // Check every pass's outputs for non-finite values (built-ins and behaviors' real channels) on every attempt,
   // not only on the retry after a non-finite step; the diagnostic then names the pass that wrote one first.
   bool check_passes = false;
@@ -271,6 +274,9 @@ class Simulation {
   double time_ = 0.0;
   int64_t steps_ = 0;
   int64_t rejected_ = 0;
+  uint64_t attempts_ = 0;         // the last 64 attempted steps, newest in bit 0: 1 = rejected
+  int32_t attempts_seen_ = 0;     // how many of them there are yet (at most 64)
+  void note_attempt(bool rejected, const std::string& what, int32_t particle);
   double last_dt_ = 0.0;
   std::vector<std::pair<int, double>> pin_releases_;  // (set, time), released ones removed
   void release_due_pins();
