@@ -22,21 +22,33 @@ void derive_sound_speed(const usph_pass_context& c) {
   const double height = hi >= lo ? hi - lo + c.spacing : c.spacing;
   const double g = usph::sdk::get(c, reference_gravity, 0);
   in.derived_c = 10.0 * std::sqrt(2.0 * g * height);
-  // Warn once when a given speed of sound makes the hydrostatic compression g H / c^2 exceed 3 %.
+  // Warn once when a given speed of sound makes the hydrostatic compression g H / c^2 exceed 3 %. A particle
+  // without fluid weight at setup counts too: it may become fluid later (a melting solid) and then uses its own c.
   double c_min = std::numeric_limits<double>::max();
-  bool any_given = false;
-  for (int32_t i = 0; i < c.particle_count; ++i)
-    if (usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i)) {
-      const double given = usph::sdk::get(c, speed_of_sound, i);
-      if (!std::isnan(given)) any_given = true, c_min = std::min(c_min, given);
+  bool any_given = false, any_derived = false;
+  for (int32_t i = 0; i < c.particle_count; ++i) {
+    if (is_boundary(c, i)) continue;
+    const double given = usph::sdk::get(c, speed_of_sound, i);
+    if (std::isnan(given)) {
+      any_derived = true;
+      continue;
     }
+    any_given = true;
+    if (usph::sdk::weight(c, i) > 0.0) c_min = std::min(c_min, given);
+  }
   std::string msg;
-  if (!any_given) {
+  if (any_derived && hi < lo) {
+    msg = "no particle carries this fluid at setup (it appears later, as a melting solid does), so the speed of sound "
+          "derived from the fluid's height uses one particle spacing: c = " + std::to_string(in.derived_c) +
+          " m/s; give speed_of_sound for a fluid that is not there at the start";
+    usph::sdk::report(c, USPH_LOG_WARNING, msg.c_str());
+  } else if (any_derived) {
     msg = "speed_of_sound derived: c = " + std::to_string(in.derived_c) + " m/s = 10 sqrt(2 g H) for fluid height H = " +
           std::to_string(height) + " m, g = " + std::to_string(g) + " m/s^2 (expected density error about " +
           std::to_string(100.0 * g * height / (in.derived_c * in.derived_c)) + " % at rest)";
     usph::sdk::report(c, USPH_LOG_INFO, msg.c_str());
-  } else {
+  }
+  if (any_given && c_min < std::numeric_limits<double>::max()) {
     const double err = g * height / (c_min * c_min);
     if (err > 0.03) {
       msg = "speed_of_sound " + std::to_string(c_min) + " m/s is low for a fluid " + std::to_string(height) +

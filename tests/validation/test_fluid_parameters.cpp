@@ -11,14 +11,14 @@
 
 namespace {
 
-std::string write_scene(const std::string& name, const std::string& water) {
+std::string write_scene(const std::string& name, const std::string& water, const std::string& use = "water") {
   const std::string path = testing::TempDir() + name;
   std::ofstream(path) << "scene: {dimensions: 2, end: 0.01, particle_spacing: 0.05}\n"
                          "behaviors:\n"
                          "  gravity: {plugin: gravity, g: [0, -9.81]}\n"
                          "  water: {plugin: fluid, " + water + "}\n"
                          "sets:\n"
-                         "  column: {shape: {box: {min: [0, 0], max: [0.5, 1]}}, behaviors: [gravity, water]}\n";
+                         "  column: {shape: {box: {min: [0, 0], max: [0.5, 1]}}, behaviors: [gravity, " + use + "]}\n";
   return path;
 }
 
@@ -43,6 +43,29 @@ TEST(FluidParameters, DerivedSpeedOfSoundIsNotWarnedAbout) {
   run->sim->set_log([&](int level, const std::string&) { warnings += level == USPH_LOG_WARNING; });
   run->sim->setup();
   EXPECT_EQ(warnings, 0);
+}
+
+// A fluid that is not there at setup (its weight follows a channel, as a melting solid's follows temperature; here
+// the mass, 2.5 kg, below the track's range) has no height to derive c from: the warning says so and what to do.
+// With speed_of_sound given, nothing is said.
+TEST(FluidParameters, AFluidAbsentAtSetupWarnsThatItsSpeedOfSoundIsGuessed) {
+  const std::string fade_in = "{use: water, weight: [[3, 0], [4, 1]], driver: mass}";
+  auto run = validation::load(write_scene("absent_c.yaml", "rest_density: 1000", fade_in), 0.05);
+  std::vector<std::string> warnings;
+  run->sim->set_log([&](int level, const std::string& msg) {
+    if (level == USPH_LOG_WARNING) warnings.push_back(msg);
+  });
+  run->sim->setup();
+  ASSERT_EQ(warnings.size(), 1u);
+  // 10 sqrt(2 g d) with d = 0.05 m: 9.904544 m/s.
+  EXPECT_EQ(warnings[0], "[fluid] no particle carries this fluid at setup (it appears later, as a melting solid does), so "
+                         "the speed of sound derived from the fluid's height uses one particle spacing: c = 9.904544 m/s; "
+                         "give speed_of_sound for a fluid that is not there at the start");
+  auto given = validation::load(write_scene("absent_given_c.yaml", "speed_of_sound: 40", fade_in), 0.05);
+  int later = 0;
+  given->sim->set_log([&](int level, const std::string&) { later += level >= USPH_LOG_INFO; });
+  given->sim->setup();
+  EXPECT_EQ(later, 0);
 }
 
 TEST(FluidParameters, NonPositiveRestDensityIsASceneErrorWithItsRange) {
