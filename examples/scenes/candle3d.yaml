@@ -26,7 +26,8 @@ sets:
       - {use: solid_wax, weight: [[328.15, 1], [333.15, 0]], driver: temperature}
       - {use: liquid_wax, weight: [[328.15, 0], [333.15, 1]], driver: temperature}
   flame:
-    shape: {box: {min: [-0.004, 0.1, -0.004], max: [0.004, 0.108, 0.004]}}
+    # 16 mm square (32 particles): 16 % of the top, as the 2D flame's 20 %; an 8 mm one melted 0.3 % by 1.5 s.
+    shape: {box: {min: [-0.008, 0.1, -0.008], max: [0.008, 0.108, 0.008]}}
     density: 900
     pinned: true
     behaviors: [flame]
@@ -36,7 +37,8 @@ sets:
     shape: {box: {min: [-0.06, -0.008, -0.06], max: [0.06, 0, 0.06]}}
     pinned: true
     behaviors: [solid_wax]
-  # Walls keep splashes on the table.
+  # Walls keep splashes on the table: 15 cm tall, since drops landing at 1.4 m/s throw single particles 11 cm up
+  # (one flew over 6 cm walls and fell until it passed max_speed).
   walls:
-    shape: {box: {min: [-0.06, 0, -0.06], max: [0.06, 0.06, 0.06]}, hollow: true, layers: 2, open_top: true}
+    shape: {box: {min: [-0.06, 0, -0.06], max: [0.06, 0.15, 0.06]}, hollow: true, layers: 2, open_top: true}
     boundary: true

@@ -166,7 +166,9 @@ void deform(const usph_pass_context& ctx) {
 }
 
 // Ganzenmueller 2015, eq. 24: f_i = -1/2 alpha E V0_i V0_j W0 / |X|^2 (delta_ij + delta_ji) x_ij/|x_ij|, with
-// delta_ij = (F_i X_ij - x_ij) . x_ij/|x_ij| the bond's stretch that F_i does not predict.
+// delta_ij = (F_i X_ij - x_ij) . x_ij/|x_ij| the bond's stretch that F_i does not predict. A degenerate particle has
+// no F of its own (it stores I), so its side takes its partner's delta: with I, a swinging particle's penalty pulled
+// toward a fixed direction, which is no potential force, and pumped energy into the swing (the 3D candle).
 template <int D>
 Vec<D> hourglass(const usph_pass_context& ctx, int32_t i, int32_t j, const Vec<D>& Xij, const Vec<D>& Xji,
                  const Vec<D>& xij, const Mat<D>& Fi, double w0_over_X2) {
@@ -174,8 +176,12 @@ Vec<D> hourglass(const usph_pass_context& ctx, int32_t i, int32_t j, const Vec<D
   const double r = xij.norm();
   if (alpha == 0.0 || r == 0.0) return Vec<D>::Zero();
   const Vec<D> n = xij / r;
-  const Mat<D> Fj = load<D>(ctx, deformation, j);
-  const double delta = (Fi * Xij - xij).dot(n) - (Fj * Xji + xij).dot(n);
+  const int32_t* solid = usph::sdk::data(ctx, state);
+  const bool own_i = solid[i] == solid_state, own_j = solid[j] == solid_state;
+  if (!own_i && !own_j) return Vec<D>::Zero();
+  const double delta_ij = (Fi * Xij - xij).dot(n);
+  const double delta_ji = -(load<D>(ctx, deformation, j) * Xji + xij).dot(n);
+  const double delta = (own_i ? delta_ij : delta_ji) + (own_j ? delta_ji : delta_ij);
   const double E = 0.5 * (usph::sdk::get(ctx, youngs_modulus, i) + usph::sdk::get(ctx, youngs_modulus, j));
   const double* V0 = usph::sdk::data(ctx, volume);
   return -0.5 * alpha * E * V0[i] * V0[j] * w0_over_X2 * delta * n;

@@ -39,7 +39,8 @@ void each_candidate(const usph_pass_context& ctx, const std::vector<int8_t>& cha
     for (uint32_t a = 0; a < ctx.dimensions; ++a) r2 += usph::sdk::delta(ctx, int(a), i, j) * usph::sdk::delta(ctx, int(a), i, j);
     if (r2 >= ctx.support * ctx.support || usph::sdk::weight(ctx, j) == 0.0 || !usph::sdk::share_instance(ctx, i, j))
       continue;
-    if ((solid[j] && change[size_t(j)] != dropping) || change[size_t(j)] == capturing) f(j);
+    const int8_t cj = change.empty() ? int8_t(keep) : change[size_t(j)];
+    if ((solid[j] && cj != dropping) || cj == capturing) f(j);
   }
 }
 
@@ -219,12 +220,49 @@ void warn_no_lists(const usph_pass_context& ctx) {
 
 }  // namespace
 
+// Degenerate particles (too few bonds to carry stress) that now touch more stress-carrying solid neighbors than
+// they have bonds, and at least a lattice corner's worth: a drip that solidified on its own and then met a body.
+// Left as they are, such a particle hangs on its few partners like a pendulum and swings through the body, which
+// has no contact with itself; fused, it becomes part of the body where it touches it.
+template <int D>
+std::vector<int32_t> fusing_particles(const usph_pass_context& ctx, const std::vector<int8_t>& change) {
+  std::vector<int32_t> fusing;
+  if (!ctx.neighbor_offsets) return fusing;
+  const int32_t* solid = usph::sdk::data(ctx, state);
+  const auto B = usph::sdk::data(ctx, bonds);
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    if (solid[i] != degenerate_state || usph::sdk::weight(ctx, i) == 0.0) continue;
+    if (!change.empty() && change[size_t(i)] != keep) continue;
+    if (fusing.empty()) lattice_correction<D>(ctx, usph::sdk::kernel_of(ctx));
+    int touching = 0;
+    each_candidate(ctx, change, i, [&](int32_t j) { touching += solid[j] == solid_state; });
+    if (touching > B.count(i) && touching >= static_cast<Instance*>(ctx.instance)->corner_bonds) fusing.push_back(i);
+  }
+  return fusing;
+}
+
+// The step's captures and drops, then the fusions: each fusing particle drops its bonds and captures afresh from its
+// current neighbors, with the current shape as its rest shape.
+// `change` is empty when no weight crossed 0 this step; then only fusions, if any, touch the bonds.
+template <int D>
+void update(const usph_pass_context& ctx, std::vector<int8_t>& change) {
+  const std::vector<int32_t> fusing = fusing_particles<D>(ctx, change);
+  if (fusing.empty() && change.empty()) return;
+  if (change.empty()) change.assign(size_t(ctx.particle_count), int8_t(keep));
+  if (!fusing.empty()) {
+    for (int32_t i : fusing) change[size_t(i)] = dropping;
+    transition<D>(ctx, change);
+    std::fill(change.begin(), change.end(), int8_t(keep));
+    for (int32_t i : fusing) change[size_t(i)] = capturing;
+  }
+  transition<D>(ctx, change);
+}
+
 void update_rest_shape(const usph_pass_context& ctx) {
   usph::sdk::RestTransitions t = usph::sdk::rest_transitions(ctx, usph::sdk::data(ctx, state));
-  if (t.change.empty()) return;
   if (t.waiting) warn_no_lists(ctx);
-  if (ctx.dimensions == 2) transition<2>(ctx, t.change);
-  else transition<3>(ctx, t.change);
+  if (ctx.dimensions == 2) update<2>(ctx, t.change);
+  else update<3>(ctx, t.change);
 }
 
 }  // namespace usph_elastic

@@ -458,3 +458,49 @@ TEST(ElasticTransitions, BondsFormWithinAnInstanceNotAcrossInstances) {
     }
   }
 }
+
+namespace {
+// The drip's state, bond count and height (the scene has one drip particle).
+struct Drip {
+  int state = -1, bonds = -1;
+  double y = 0.0;
+};
+Drip drip_of(const usph::core::Simulation& sim) {
+  const auto& ps = sim.particles();
+  const auto& bonds = ps.channel(*ps.find("elastic_bonds"));
+  const int32_t* state = ps.channel(*ps.find("elastic_state")).ints();
+  const int drip = validation::set_index(sim, "drip");
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == drip)
+      return {state[i], int(bonds.offsets()[size_t(i) + 1] - bonds.offsets()[size_t(i)]), ps.x(1)[i]};
+  return {};
+}
+}  // namespace
+
+// A particle bonded only on one side carries no stress of its own; thrown into the body it touches more
+// stress-carrying solid than it has bonds and fuses (captures afresh, stress of its own), and it never passes the
+// block's top layer (y = 0.045 m). Before fusing, such a drip in the 3D candle swung through the body at 2 m/s.
+TEST(ElasticTransitions, ADripWithoutStressThrownIntoTheBodyFusesWithIt) {
+  auto run = validation::load(scenes + "elastic_drip_fuses.yaml", 0.01);
+  auto& sim = *run->sim;
+  sim.setup();
+  const Drip start = drip_of(sim);
+  double lowest = start.y;
+  Drip fused;
+  double fused_at = -1.0;
+  for (int k = 1; k <= 100; ++k) {
+    sim.advance_to(k * 1e-3);
+    const Drip now = drip_of(sim);
+    lowest = std::min(lowest, now.y);
+    if (fused_at < 0.0 && now.state == 1) fused = now, fused_at = sim.time();
+  }
+  const Drip end = drip_of(sim);
+  std::printf("drip: state %d with %d bonds at setup; fused at %.3f s with %d bonds; at 0.1 s state %d, %d bonds; "
+              "lowest y %.4f m\n", start.state, start.bonds, fused_at, fused.bonds, end.state, end.bonds, lowest);
+  EXPECT_EQ(start.state, 2);
+  EXPECT_EQ(start.bonds, 10);
+  EXPECT_GT(fused_at, 0.0) << "the drip fuses with the block";
+  EXPECT_GT(fused.bonds, start.bonds);
+  EXPECT_EQ(end.state, 1);
+  EXPECT_GT(lowest, 0.045);
+}
