@@ -167,8 +167,8 @@ void deform(const usph_pass_context& ctx) {
 
 // Ganzenmueller 2015, eq. 24: f_i = -1/2 alpha E V0_i V0_j W0 / |X|^2 (delta_ij + delta_ji) x_ij/|x_ij|, with
 // delta_ij = (F_i X_ij - x_ij) . x_ij/|x_ij| the bond's stretch that F_i does not predict. A degenerate particle has
-// no F of its own (it stores I), so its side takes its partner's delta: with I, a swinging particle's penalty pulled
-// toward a fixed direction, which is no potential force, and pumped energy into the swing (the 3D candle).
+// no F of its own (it stores I), so its side takes its partner's delta: with I its half pulled toward the rest
+// directions in the world frame, which is no potential force (suspected, not shown, in the 3D candle's swinging drip).
 template <int D>
 Vec<D> hourglass(const usph_pass_context& ctx, int32_t i, int32_t j, const Vec<D>& Xij, const Vec<D>& Xji,
                  const Vec<D>& xij, const Mat<D>& Fi, double w0_over_X2) {
