@@ -170,13 +170,12 @@ void deform(const usph_pass_context& ctx) {
 // no F of its own (it stores I), so its side takes its partner's delta: with I its half pulled toward the rest
 // directions in the world frame, which is no potential force (suspected, not shown, in the 3D candle's swinging drip).
 template <int D>
-Vec<D> hourglass(const usph_pass_context& ctx, int32_t i, int32_t j, const Vec<D>& Xij, const Vec<D>& Xji,
-                 const Vec<D>& xij, const Mat<D>& Fi, double w0_over_X2) {
+Vec<D> hourglass(const usph_pass_context& ctx, const int32_t* solid, int32_t i, int32_t j, const Vec<D>& Xij,
+                 const Vec<D>& Xji, const Vec<D>& xij, const Mat<D>& Fi, double w0_over_X2) {
   const double alpha = 0.5 * (usph::sdk::get(ctx, hourglass_control, i) + usph::sdk::get(ctx, hourglass_control, j));
   const double r = xij.norm();
   if (alpha == 0.0 || r == 0.0) return Vec<D>::Zero();
   const Vec<D> n = xij / r;
-  const int32_t* solid = usph::sdk::data(ctx, state);
   const bool own_i = solid[i] == solid_state, own_j = solid[j] == solid_state;
   if (!own_i && !own_j) return Vec<D>::Zero();
   const double delta_ij = (Fi * Xij - xij).dot(n);
@@ -206,8 +205,8 @@ void accelerate(const usph_pass_context& ctx) {
       // B = w V0 P carries its own particle's weight and volume: w_i V0_i V0_j P_i g_ij = V0_j B_i g_ij, and so
       // for j: minus the gradient of sum_i w_i V0_i Psi_i, so partial weights add no work of their own.
       f += V0[j] * (Bi * bond_vector<D>(G, e)) - V0[i] * (load<D>(ctx, force_matrix, j) * bond_vector<D>(G, e, true));
-      f += wij * hourglass<D>(ctx, i, j, rest_vector<D>(X, e), rest_vector<D>(X, e, true), current_offset<D>(ctx, i, j),
-                              Fi, G.at(6)[e]);
+      f += wij * hourglass<D>(ctx, solid, i, j, rest_vector<D>(X, e), rest_vector<D>(X, e, true),
+                              current_offset<D>(ctx, i, j), Fi, G.at(6)[e]);
     }
     for (int a = 0; a < D; ++a) ctx.acceleration[a][i] += f(a) / ctx.mass[i];
   });

@@ -230,13 +230,17 @@ std::vector<int32_t> fusing_particles(const usph_pass_context& ctx, const std::v
   if (!ctx.neighbor_offsets) return fusing;
   const int32_t* solid = usph::sdk::data(ctx, state);
   const auto B = usph::sdk::data(ctx, bonds);
+  int corner = -1;  // a lattice corner's bond count, computed with the first degenerate particle
   for (int32_t i = 0; i < ctx.particle_count; ++i) {
     if (solid[i] != degenerate_state || usph::sdk::weight(ctx, i) == 0.0) continue;
     if (!change.empty() && change[size_t(i)] != keep) continue;
-    if (fusing.empty()) lattice_correction<D>(ctx, usph::sdk::kernel_of(ctx));
+    if (corner < 0) {
+      lattice_correction<D>(ctx, usph::sdk::kernel_of(ctx));
+      corner = static_cast<Instance*>(ctx.instance)->corner_bonds;
+    }
     int touching = 0;
     each_candidate(ctx, change, i, [&](int32_t j) { touching += solid[j] == solid_state; });
-    if (touching > B.count(i) && touching >= static_cast<Instance*>(ctx.instance)->corner_bonds) fusing.push_back(i);
+    if (touching > B.count(i) && touching >= corner) fusing.push_back(i);
   }
   return fusing;
 }
