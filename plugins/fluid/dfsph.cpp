@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "fluid.hpp"
@@ -25,7 +26,9 @@ void Dfsph::resize(size_t n) {
   factor.resize(n);
   source.resize(n);
   kappa.resize(n);
-  for (auto& a : accel) a.resize(n);
+  accel.resize(3 * n);
+  rest.resize(n);
+  partner.resize(n);
   error.resize(n);
   deficient.resize(n);
 }
@@ -42,19 +45,13 @@ constexpr uint32_t pass_apply_density = usph::sdk::pass_index(passes, "dfsph_app
 
 bool active(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i); }
 
-// f(j, boundary, wV_j grad W_ij (3 components)) for every neighbor j of i that takes part: boundary particles and
-// particles that carry the fluid. w is 1 while a solve iterates, so that it finds the pressure of the full fluid,
-// and the pair weight (w_i for boundaries) when that pressure is applied, so that a particle that is fluid in part
-// gets its weight's share and pairs stay symmetric. Positions are those packed in the begin stage, so that the
-// sums agree with the neighbor lists after the host moved the particles.
-// Fill: the factor pass, which evaluates the kernel and stores dW/dr / r per list entry; otherwise the stored
-// value is read (evaluated again only when the begin stage found no lists).
-template <bool Fill = false, class G, class F>
-[[gnu::always_inline]] inline void for_each_pair(const G& g, const usph_pass_context& c,
-                                                 const usph::kernels::Kernel& k, int32_t i, double wi, F&& f) {
-  Dfsph& solver = instance(c).solver;
-  const bool weighted = solver.weighted;
-  double* stored = solver.pair_derivative_ready ? solver.pair_derivative.data() : nullptr;
+// f(n, j, boundary, V_j grad W_ij (3 components)) for every list entry n (neighbor j) of i that takes part:
+// boundary particles and particles that carry the fluid, within the support. No weights: the solves work on the
+// full fluid, and the pressure they find is applied with the pair weights (accel_impl). Positions are those packed
+// in the begin stage, so that the sums agree with the neighbor lists after the host moved the particles.
+template <class G, class F>
+[[gnu::always_inline]] inline void evaluate_gradients(const G& g, const usph_pass_context& c,
+                                                      const usph::kernels::Kernel& k, int32_t i, F&& f) {
   const Packed* p = instance(c).packed.data();
   const Packed pi = p[i];
   for (int32_t n = c.neighbor_offsets[i]; n < c.neighbor_offsets[i + 1]; ++n) {
@@ -64,20 +61,27 @@ template <bool Fill = false, class G, class F>
     const double r2 = dx * dx + dy * dy + dz * dz;
     if (!(r2 < k.support_sq) || r2 <= 0.0) continue;
     const bool boundary = is_boundary(c, j);
-    const double wj = usph::sdk::weight(c, j);
-    if (!boundary && wj == 0.0) continue;
-    // The solves work on the full fluid; the pressure they find is applied with the pair weights (weighted).
-    const double w = !weighted ? 1.0 : boundary ? wi : usph::sdk::pair_weight(wi, wj);
-    double dw;
-    if (Fill || !stored) {
-      dw = k.derivative_over_r(std::sqrt(r2));
-      if (Fill && stored) stored[n] = dw;
-    } else {
-      dw = stored[n];
-    }
-    const double s = w * p[j].volume * dw;
-    f(j, boundary, s * dx, s * dy, s * dz);
+    if (!boundary && usph::sdk::weight(c, j) == 0.0) continue;
+    const double s = p[j].volume * k.derivative_over_r(std::sqrt(r2));
+    f(n, j, boundary, s * dx, s * dy, s * dz);
   }
+}
+
+// f(j, V_j grad W_ij (3 components)) for every list entry of i, streamed from the factor pass's store (0 for an
+// entry that takes no part; particles that take no part have kappa = 0 and accel = 0, so a pass needs no test);
+// evaluated again only when the begin stage found no lists.
+template <class G, class F>
+[[gnu::always_inline]] inline void for_each_gradient(const G& g, const usph_pass_context& c,
+                                                     const usph::kernels::Kernel& k, int32_t i, F&& f) {
+  const Dfsph& s = instance(c).solver;
+  if (!s.gradients_ready) {
+    evaluate_gradients(g, c, k, i, [&](int32_t, int32_t j, bool, double x, double y, double z) { f(j, x, y, z); });
+    return;
+  }
+  constexpr int D = G::dims;
+  const double* e = s.pair_gradient.data() + size_t(c.neighbor_offsets[i]) * D;
+  for (int32_t n = c.neighbor_offsets[i]; n < c.neighbor_offsets[i + 1]; ++n, e += D)
+    f(c.neighbors[n], e[0], e[1], D == 3 ? e[2] : 0.0);
 }
 
 // Runs body(i, w_i) for the active particles of the range with the scene's geometry as a type.
@@ -95,23 +99,33 @@ double& stored_kappa(const usph_pass_context& c, Dfsph::Mode mode, int32_t i) {
 
 }  // namespace
 
-// ---- density stage: alpha_i = 1 / (|sum_j wV_j grad W_ij|^2 + sum_fluid |wV_j grad W_ij|^2) (eq. 11) -----------
+// ---- density stage: alpha_i = 1 / (|sum_j V_j grad W_ij|^2 + sum_fluid |V_j grad W_ij|^2) (eq. 11) -------------
 
 void dfsph_factor(const usph_pass_context& c) {
   Instance& in = instance(c);
   if (!in.dfsph) return;
+  Dfsph& s = in.solver;
   const auto k = usph::sdk::kernel_of(c);
   // Below this the particle is alone: no pressure (SPlisHSPlasH's m_eps, made relative to the spacing).
   const double eps = 1e-6 / (c.spacing * c.spacing);
-  for (int32_t i = c.begin; i < c.end; ++i) in.solver.factor[size_t(i)] = 0.0;
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
+  const uint32_t D = c.dimensions;
+  for (int32_t i = c.begin; i < c.end; ++i) s.factor[size_t(i)] = 0.0;
+  each_active(c, [&](const auto& g, int32_t i, double) {
+    double* store = s.gradients_ready ? s.pair_gradient.data() : nullptr;
+    if (store)
+      std::fill(store + size_t(c.neighbor_offsets[i]) * D, store + size_t(c.neighbor_offsets[i + 1]) * D, 0.0);
     double gx = 0, gy = 0, gz = 0, sum = 0;
-    for_each_pair<true>(g, c, k, i, wi, [&](int32_t, bool boundary, double x, double y, double z) {
+    evaluate_gradients(g, c, k, i, [&](int32_t n, int32_t, bool boundary, double x, double y, double z) {
+      if (store) {
+        double* e = store + size_t(n) * D;
+        e[0] = x, e[1] = y;
+        if (D == 3) e[2] = z;
+      }
       gx += x, gy += y, gz += z;
       if (!boundary) sum += x * x + y * y + z * z;
     });
     sum += gx * gx + gy * gy + gz * gz;
-    in.solver.factor[size_t(i)] = sum > eps ? 1.0 / sum : 0.0;
+    s.factor[size_t(i)] = sum > eps ? 1.0 / sum : 0.0;
   });
 }
 
@@ -119,39 +133,69 @@ void dfsph_factor(const usph_pass_context& c) {
 
 namespace {
 
-// sum_j wV_j (v_i - v_j) . grad W_ij: the density change rate over rho0 (boundary velocities are the walls').
+// sum_j V_j (v_i - v_j) . grad W_ij: the density change rate over rho0 (boundary velocities are the walls').
 template <class G>
-double density_rate(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i, double wi) {
+double density_rate(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i) {
   double rate = 0.0;
   const double vi[3] = {c.velocity[0][i], c.velocity[1][i], G::dims == 3 ? c.velocity[2][i] : 0.0};
-  for_each_pair(g, c, k, i, wi, [&](int32_t j, bool, double x, double y, double z) {
+  for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
     rate += (vi[0] - c.velocity[0][j]) * x + (vi[1] - c.velocity[1][j]) * y;
     if constexpr (G::dims == 3) rate += (vi[2] - c.velocity[2][j]) * z;
   });
   return rate;
 }
 
+// Resets the solve's arrays of the range; what the pair loops gather from j (rest, partner) is set here too.
 void clear_range(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   for (int32_t i = c.begin; i < c.end; ++i) {
-    s.source[size_t(i)] = s.kappa[size_t(i)] = s.error[size_t(i)] = 0.0;
-    for (auto& a : s.accel) a[size_t(i)] = 0.0;
-    s.deficient[size_t(i)] = 0;
+    const size_t u = size_t(i);
+    s.source[u] = s.kappa[u] = s.error[u] = 0.0;
+    s.accel[3 * u] = s.accel[3 * u + 1] = s.accel[3 * u + 2] = 0.0;
+    s.deficient[u] = 0;
+    const bool takes_part = active(c, i);
+    s.rest[u] = takes_part ? usph::sdk::get(c, rest_density, i) : 0.0;
+    s.partner[u] = is_boundary(c, i) ? std::numeric_limits<double>::infinity() : usph::sdk::weight(c, i);
   }
 }
 
-// (A kappa)_i / dt = sum_j wV_j (a_i - a_j) . grad W_ij + sum_b wV_b a_i . grad W_ib.
+// (A kappa)_i / dt = sum_j V_j (a_i - a_j) . grad W_ij + sum_b V_b a_i . grad W_ib (a_b = 0).
 template <class G>
-double accel_divergence(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i, double wi) {
-  const Dfsph& s = instance(c).solver;
-  const double ai[3] = {s.accel[0][size_t(i)], s.accel[1][size_t(i)], s.accel[2][size_t(i)]};
+double accel_divergence(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i) {
+  const double* a = instance(c).solver.accel.data();
+  const double ai[3] = {a[3 * size_t(i)], a[3 * size_t(i) + 1], a[3 * size_t(i) + 2]};
   double sum = 0.0;
-  for_each_pair(g, c, k, i, wi, [&](int32_t j, bool boundary, double x, double y, double z) {
-    const double bx = boundary ? 0.0 : s.accel[0][size_t(j)], by = boundary ? 0.0 : s.accel[1][size_t(j)];
-    const double bz = boundary ? 0.0 : s.accel[2][size_t(j)];
-    sum += (ai[0] - bx) * x + (ai[1] - by) * y + (ai[2] - bz) * z;
+  for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
+    const double* aj = a + 3 * size_t(j);
+    sum += (ai[0] - aj[0]) * x + (ai[1] - aj[1]) * y + (ai[2] - aj[2]) * z;
   });
   return sum;
+}
+
+// a_i = -sum_j w_ij V_j (kappa_i + rho0_j / rho0_i kappa_j) grad W_ij - sum_b w_i V_b kappa_i grad W_ib (kappa_b
+// = 0). Weighted: with the pair weights (the pressure applied), else w = 1 (inside a solve). Uniform: one rest
+// density, so rho0_j / rho0_i = 1 on every particle that takes part.
+template <bool Weighted, bool Uniform>
+void accel_impl(const usph_pass_context& c) {
+  Dfsph& s = instance(c).solver;
+  const auto k = usph::sdk::kernel_of(c);
+  const double* kappa_j = s.kappa.data();
+  const double* rest_j = s.rest.data();
+  const double* partner = s.partner.data();
+  each_active(c, [&](const auto& g, int32_t i, double wi) {
+    const double ki = s.kappa[size_t(i)], rho0 = s.rest[size_t(i)];
+    double ax = 0, ay = 0, az = 0;
+    for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
+      const double sum = Uniform ? ki + kappa_j[j] : ki + rest_j[j] / rho0 * kappa_j[j];
+      if constexpr (Weighted) {
+        const double w = usph::sdk::pair_weight(wi, partner[j]);
+        x *= w, y *= w, z *= w;
+      }
+      ax -= sum * x, ay -= sum * y, az -= sum * z;
+    });
+    double* a = s.accel.data() + 3 * size_t(i);
+    a[0] = ax, a[1] = ay, a[2] = az;
+  });
 }
 
 }  // namespace
@@ -161,11 +205,11 @@ void dfsph_divergence_source(const usph_pass_context& c) {
   const auto k = usph::sdk::kernel_of(c);
   const int32_t few = c.dimensions == 3 ? 20 : 7;
   clear_range(c);
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
+  each_active(c, [&](const auto& g, int32_t i, double) {
     const size_t u = size_t(i);
     // With a free surface only compression is corrected, and a particle short of neighbors (at the surface) is
     // left alone; a fluid that fills its domain corrects both signs.
-    const double rate = density_rate(g, c, k, i, wi);
+    const double rate = density_rate(g, c, k, i);
     if (s.two_sided) {
       s.source[u] = rate;
       s.kappa[u] = 0.5 * std::clamp(stored_kappa(c, Dfsph::divergence, i), -0.5, 0.5) / s.dt;
@@ -183,9 +227,9 @@ void dfsph_density_source(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   const auto k = usph::sdk::kernel_of(c);
   clear_range(c);
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
+  each_active(c, [&](const auto& g, int32_t i, double) {
     const size_t u = size_t(i);
-    s.source[u] = c.density[i] / usph::sdk::get(c, rest_density, i) + s.dt * density_rate(g, c, k, i, wi);
+    s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate(g, c, k, i);
     // Warm start: half the last step's value (stored times dt^2), capped as SPlisHSPlasH does.
     const double stored = stored_kappa(c, Dfsph::density, i);
     if (s.two_sided)
@@ -195,19 +239,12 @@ void dfsph_density_source(const usph_pass_context& c) {
   });
 }
 
-// a_i = -sum_j wV_j (kappa_i + rho0_j / rho0_i kappa_j) grad W_ij - sum_b wV_b kappa_i grad W_ib.
 void dfsph_accel(const usph_pass_context& c) {
-  Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
-    const double ki = s.kappa[size_t(i)], rho0 = usph::sdk::get(c, rest_density, i);
-    double ax = 0, ay = 0, az = 0;
-    for_each_pair(g, c, k, i, wi, [&](int32_t j, bool boundary, double x, double y, double z) {
-      const double sum = boundary ? ki : ki + usph::sdk::get(c, rest_density, j) / rho0 * s.kappa[size_t(j)];
-      ax -= sum * x, ay -= sum * y, az -= sum * z;
-    });
-    s.accel[0][size_t(i)] = ax, s.accel[1][size_t(i)] = ay, s.accel[2][size_t(i)] = az;
-  });
+  const bool weighted = instance(c).solver.weighted, uniform = usph::sdk::uniform(c, rest_density);
+  if (weighted)
+    uniform ? accel_impl<true, true>(c) : accel_impl<true, false>(c);
+  else
+    uniform ? accel_impl<false, true>(c) : accel_impl<false, false>(c);
 }
 
 namespace {
@@ -219,9 +256,9 @@ double relaxation(const Dfsph& s) { return s.two_sided ? 0.5 : 1.0; }
 void dfsph_divergence_update(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   const auto k = usph::sdk::kernel_of(c);
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
+  each_active(c, [&](const auto& g, int32_t i, double) {
     const size_t u = size_t(i);
-    double residual = s.target - s.source[u] - s.dt * accel_divergence(g, c, k, i, wi);
+    double residual = s.target - s.source[u] - s.dt * accel_divergence(g, c, k, i);
     if (!s.two_sided) residual = s.deficient[u] ? 0.0 : std::min(residual, 0.0);
     s.kappa[u] -= relaxation(s) * residual * s.factor[u] / s.dt;
     s.error[u] = std::abs(residual);
@@ -231,9 +268,9 @@ void dfsph_divergence_update(const usph_pass_context& c) {
 void dfsph_density_update(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   const auto k = usph::sdk::kernel_of(c);
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
+  each_active(c, [&](const auto& g, int32_t i, double) {
     const size_t u = size_t(i);
-    double residual = s.target - s.source[u] - s.dt * s.dt * accel_divergence(g, c, k, i, wi);
+    double residual = s.target - s.source[u] - s.dt * s.dt * accel_divergence(g, c, k, i);
     if (!s.two_sided) residual = std::min(residual, 0.0);
     s.kappa[u] -= relaxation(s) * residual * s.factor[u] / (s.dt * s.dt);
     s.error[u] = std::abs(residual);
@@ -244,7 +281,7 @@ void dfsph_apply_divergence(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
   for (int32_t i = c.begin; i < c.end; ++i) {
     if (!active(c, i)) continue;
-    for (uint32_t a = 0; a < c.dimensions; ++a) c.velocity[a][i] += s.dt * s.accel[a][size_t(i)];
+    for (uint32_t a = 0; a < c.dimensions; ++a) c.velocity[a][i] += s.dt * s.accel[3 * size_t(i) + a];
     stored_kappa(c, Dfsph::divergence, i) = s.kappa[size_t(i)] * s.dt;
   }
 }
@@ -255,8 +292,8 @@ void dfsph_apply_density(const usph_pass_context& c) {
   for (int32_t i = c.begin; i < c.end; ++i) {
     if (!active(c, i)) continue;
     for (uint32_t a = 0; a < c.dimensions; ++a) {
-      c.velocity[a][i] += s.dt * s.accel[a][size_t(i)];
-      c.position[a][i] += s.dt * s.dt * s.accel[a][size_t(i)];
+      c.velocity[a][i] += s.dt * s.accel[3 * size_t(i) + a];
+      c.position[a][i] += s.dt * s.dt * s.accel[3 * size_t(i) + a];
     }
     const double ki = s.kappa[size_t(i)];
     const double rho0 = usph::sdk::get(c, rest_density, i);

@@ -57,8 +57,9 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       in.state.resize(size_t(c.particle_count));
       if (in.dfsph) {
         in.solver.resize(size_t(c.particle_count));
-        in.solver.pair_derivative_ready = c.neighbor_offsets != nullptr;
-        if (c.neighbor_offsets) in.solver.pair_derivative.resize(size_t(c.neighbor_offsets[c.particle_count]));
+        in.solver.gradients_ready = c.neighbor_offsets != nullptr;
+        if (c.neighbor_offsets)
+          in.solver.pair_gradient.resize(size_t(c.neighbor_offsets[c.particle_count]) * c.dimensions);
       }
       in.solver.two_sided = usph::sdk::get(c, free_surface, 0) == 0.0;
       return USPH_OK;

@@ -118,15 +118,19 @@ struct Dfsph {
   enum Mode { divergence = 0, density = 1 } mode = density;
   std::vector<double> factor;     // alpha_i (Bender & Koschier 2017, eq. 11), in the SDK's volume form
   std::vector<double> source;     // divergence: max(D rho/Dt / rho0, 0); density: rho*/rho0 after the forces
-  std::vector<double> kappa;      // the current solve's kappa (m^2/s^2)
-  std::vector<double> accel[3];   // pressure acceleration from kappa
+  std::vector<double> kappa;      // the current solve's kappa (m^2/s^2); 0 on particles that do not take part
+  std::vector<double> accel;      // pressure acceleration from kappa, 3 per particle (x, y, z); 0 where kappa is
+  std::vector<double> rest;       // rho0_i on the particles that take part, 0 elsewhere (a boundary's may be NaN)
+  std::vector<double> partner;    // what min(w_i, .) turns into the pair weight: w_j, or +inf for a boundary
   std::vector<double> error;      // per particle: the residual |min(s - A kappa, 0)| of the last iteration
   std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
-  // Per list entry n (i's neighbor j): dW/dr / r at |x_i - x_j|, filled by the factor pass in the density stage,
-  // so that each solve iteration's two pair loops read it instead of evaluating sqrt and the kernel again. The
-  // lists are fixed from the begin stage to the end stage of a step (ABI contract, 4). 8 bytes per list entry.
-  std::vector<double> pair_derivative;
-  bool pair_derivative_ready = false;
+  // Per list entry n (i's neighbor j), `dimensions` values: V_j grad W_ij at the begin stage's positions, without
+  // weights, 0 where j takes no part (beyond the support, coincident, a neighbor without the fluid). The factor
+  // pass in the density stage fills it; each solve iteration's pair loops then stream it instead of gathering j's
+  // position and evaluating sqrt and the kernel. The lists are fixed from the begin stage to the end stage of a
+  // step (ABI contract, 4). 24 bytes per list entry in 3D, 16 in 2D.
+  std::vector<double> pair_gradient;
+  bool gradients_ready = false;
   double dt = 0.0;                // the step the current solve works with
   bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
   bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)
