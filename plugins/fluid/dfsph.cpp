@@ -29,6 +29,7 @@ void Dfsph::resize(size_t n) {
   accel.resize(3 * n);
   rest.resize(n);
   partner.resize(n);
+  role.resize(n);
   error.resize(n);
   deficient.resize(n);
 }
@@ -45,49 +46,28 @@ constexpr uint32_t pass_apply_density = usph::sdk::pass_index(passes, "dfsph_app
 
 bool active(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i); }
 
-// f(n, j, boundary, V_j grad W_ij (3 components)) for every list entry n (neighbor j) of i that takes part:
-// boundary particles and particles that carry the fluid, within the support. No weights: the solves work on the
-// full fluid, and the pressure they find is applied with the pair weights (accel_impl). Positions are those packed
-// in the begin stage, so that the sums agree with the neighbor lists after the host moved the particles.
-template <class G, class F>
-[[gnu::always_inline]] inline void evaluate_gradients(const G& g, const usph_pass_context& c,
-                                                      const usph::kernels::Kernel& k, int32_t i, F&& f) {
-  const Packed* p = instance(c).packed.data();
-  const Packed pi = p[i];
-  for (int32_t n = c.neighbor_offsets[i]; n < c.neighbor_offsets[i + 1]; ++n) {
-    const int32_t j = c.neighbors[n];
-    const double dx = g.diff(0, pi.x, p[j].x), dy = g.diff(1, pi.y, p[j].y);
-    const double dz = G::dims == 3 ? g.diff(2, pi.z, p[j].z) : 0.0;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    if (!(r2 < k.support_sq) || r2 <= 0.0) continue;
-    const bool boundary = is_boundary(c, j);
-    if (!boundary && usph::sdk::weight(c, j) == 0.0) continue;
-    const double s = p[j].volume * k.derivative_over_r(std::sqrt(r2));
-    f(n, j, boundary, s * dx, s * dy, s * dz);
-  }
+// i's list entries in the factor pass's store: j and the gradient components (unit stride), count of them.
+// Entries that take no part hold 0, and particles that take no part have kappa = 0 and accel = 0, so the loops over
+// a row need no test and vectorize (gathers of j's values).
+struct Row {
+  const int32_t* j;
+  const double* gx;
+  const double* gy;
+  const double* gz;  // null in 2D
+  int32_t count;
+};
+
+template <int D>
+[[gnu::always_inline]] inline Row row(const Dfsph& s, const usph_pass_context& c, int32_t i) {
+  const int32_t first = c.neighbor_offsets[i];
+  return Row{c.neighbors + first, s.gradient(0) + first, s.gradient(1) + first,
+             D == 3 ? s.gradient(2) + first : nullptr, c.neighbor_offsets[i + 1] - first};
 }
 
-// f(j, V_j grad W_ij (3 components)) for every list entry of i, streamed from the factor pass's store (0 for an
-// entry that takes no part; particles that take no part have kappa = 0 and accel = 0, so a pass needs no test);
-// evaluated again only when the begin stage found no lists.
-template <class G, class F>
-[[gnu::always_inline]] inline void for_each_gradient(const G& g, const usph_pass_context& c,
-                                                     const usph::kernels::Kernel& k, int32_t i, F&& f) {
-  const Dfsph& s = instance(c).solver;
-  if (!s.gradients_ready) {
-    evaluate_gradients(g, c, k, i, [&](int32_t, int32_t j, bool, double x, double y, double z) { f(j, x, y, z); });
-    return;
-  }
-  constexpr int D = G::dims;
-  const double* e = s.pair_gradient.data() + size_t(c.neighbor_offsets[i]) * D;
-  for (int32_t n = c.neighbor_offsets[i]; n < c.neighbor_offsets[i + 1]; ++n, e += D)
-    f(c.neighbors[n], e[0], e[1], D == 3 ? e[2] : 0.0);
-}
-
-// Runs body(i, w_i) for the active particles of the range with the scene's geometry as a type.
+// Runs body(g, i, w_i) for the active particles of the range with the scene's geometry as a type.
 template <class Body>
-void each_active(const usph_pass_context& c, Body&& body) {
-  usph::sdk::with_geometry(c, [&](const auto& g) {
+[[gnu::always_inline]] inline void each_active(const usph_pass_context& c, Body&& body) {
+  usph::sdk::with_geometry(c, [&](const auto& g) USPH_ALWAYS_INLINE {
     for (int32_t i = c.begin; i < c.end; ++i)
       if (active(c, i)) body(g, i, usph::sdk::weight(c, i));
   });
@@ -101,32 +81,72 @@ double& stored_kappa(const usph_pass_context& c, Dfsph::Mode mode, int32_t i) {
 
 // ---- density stage: alpha_i = 1 / (|sum_j V_j grad W_ij|^2 + sum_fluid |V_j grad W_ij|^2) (eq. 11) -------------
 
-void dfsph_factor(const usph_pass_context& c) {
+namespace {
+
+constexpr int kBlock = 64;
+
+// Evaluates V_j grad W_ij for i's list entries in blocks (0 for an entry that takes no part: role 0, beyond the
+// support, coincident), stores them for the solves and sums the factor's terms.
+template <class G, uint32_t Type>
+[[gnu::always_inline]] inline void factor_impl(const usph_pass_context& c, const G& geometry) {
+  constexpr int D = G::dims;
   Instance& in = instance(c);
-  if (!in.dfsph) return;
   Dfsph& s = in.solver;
   const auto k = usph::sdk::kernel_of(c);
   // Below this the particle is alone: no pressure (SPlisHSPlasH's m_eps, made relative to the spacing).
   const double eps = 1e-6 / (c.spacing * c.spacing);
-  const uint32_t D = c.dimensions;
-  for (int32_t i = c.begin; i < c.end; ++i) s.factor[size_t(i)] = 0.0;
-  each_active(c, [&](const auto& g, int32_t i, double) {
-    double* store = s.gradients_ready ? s.pair_gradient.data() : nullptr;
-    if (store)
-      std::fill(store + size_t(c.neighbor_offsets[i]) * D, store + size_t(c.neighbor_offsets[i + 1]) * D, 0.0);
+  const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
+  const usph::sdk::PackedPositions<Packed> positions{in.packed.data()};
+  const double* role = s.role.data();
+  double* store[3] = {s.pair_gradient.data(), s.pair_gradient.data() + s.entries,
+                      D == 3 ? s.pair_gradient.data() + 2 * s.entries : nullptr};
+  usph::sdk::NeighborBlock<kBlock> nb;
+  alignas(64) double part[kBlock];
+  for (int32_t i = c.begin; i < c.end; ++i) {
+    s.factor[size_t(i)] = 0.0;
+    if (!active(c, i)) continue;
     double gx = 0, gy = 0, gz = 0, sum = 0;
-    evaluate_gradients(g, c, k, i, [&](int32_t n, int32_t, bool boundary, double x, double y, double z) {
-      if (store) {
-        double* e = store + size_t(n) * D;
-        e[0] = x, e[1] = y;
-        if (D == 3) e[2] = z;
+    int32_t n = c.neighbor_offsets[i];
+    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE { part[q] = role[j]; };
+    auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
+      double sx = gx, sy = gy, sz = gz, ss = sum;
+      double* out0 = store[0] + n;
+      double* out1 = store[1] + n;
+      double* out2 = D == 3 ? store[2] + n : nullptr;
+#pragma omp simd reduction(+ : sx, sy, sz, ss)
+      for (int q = 0; q < count; ++q) {
+        const bool inside = b.r2[q] < h2 && b.r2[q] > 0.0 && part[q] != 0.0;
+        const double r = std::sqrt(inside ? b.r2[q] : quarter_h2);
+        const double dw = k.template derivative_over_r_in_support<Type>(r * k.inv_support, 1.0 / r);
+        const double v = inside ? std::abs(part[q]) * dw : 0.0;
+        const double x = v * b.dx[q], y = v * b.dy[q], z = D == 3 ? v * b.dz[q] : 0.0;
+        out0[q] = x;
+        out1[q] = y;
+        if constexpr (D == 3) out2[q] = z;
+        sx += x, sy += y, sz += z;
+        ss += part[q] > 0.0 ? x * x + y * y + z * z : 0.0;
       }
-      gx += x, gy += y, gz += z;
-      if (!boundary) sum += x * x + y * y + z * z;
-    });
+      gx = sx, gy = sy, gz = sz, sum = ss;
+      n += count;
+    };
+    usph::sdk::for_each_neighbor_block(geometry, c, i, positions, nb, gather, compute);
     sum += gx * gx + gy * gy + gz * gz;
     s.factor[size_t(i)] = sum > eps ? 1.0 / sum : 0.0;
-  });
+  }
+}
+
+template <uint32_t Type>
+[[gnu::always_inline]] inline void factor_for_kernel(const usph_pass_context& c) {
+  usph::sdk::with_geometry(
+      c, [&](const auto& g) USPH_ALWAYS_INLINE { factor_impl<std::decay_t<decltype(g)>, Type>(c, g); });
+}
+
+}  // namespace
+
+USPH_FLUID_CLONES void dfsph_factor(const usph_pass_context& c) {
+  if (!instance(c).dfsph) return;
+  c.kernel == USPH_KERNEL_WENDLAND_C2 ? factor_for_kernel<USPH_KERNEL_WENDLAND_C2>(c)
+                                      : factor_for_kernel<USPH_KERNEL_CUBIC_SPLINE>(c);
 }
 
 // ---- the two solves' passes ------------------------------------------------------------------------------------
@@ -135,13 +155,21 @@ namespace {
 
 // sum_j V_j (v_i - v_j) . grad W_ij: the density change rate over rho0 (boundary velocities are the walls').
 template <class G>
-double density_rate(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i) {
+[[gnu::always_inline]] inline double density_rate(const usph_pass_context& c, int32_t i) {
+  constexpr int D = G::dims;
+  const Row r = row<D>(instance(c).solver, c, i);
+  const double* v0 = c.velocity[0];
+  const double* v1 = c.velocity[1];
+  const double* v2 = D == 3 ? c.velocity[2] : v1;
+  const double vx = v0[i], vy = v1[i], vz = D == 3 ? v2[i] : 0.0;
   double rate = 0.0;
-  const double vi[3] = {c.velocity[0][i], c.velocity[1][i], G::dims == 3 ? c.velocity[2][i] : 0.0};
-  for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
-    rate += (vi[0] - c.velocity[0][j]) * x + (vi[1] - c.velocity[1][j]) * y;
-    if constexpr (G::dims == 3) rate += (vi[2] - c.velocity[2][j]) * z;
-  });
+#pragma omp simd reduction(+ : rate)
+  for (int32_t q = 0; q < r.count; ++q) {
+    const int32_t j = r.j[q];
+    double t = (vx - v0[j]) * r.gx[q] + (vy - v1[j]) * r.gy[q];
+    if constexpr (D == 3) t += (vz - v2[j]) * r.gz[q];
+    rate += t;
+  }
   return rate;
 }
 
@@ -161,14 +189,20 @@ void clear_range(const usph_pass_context& c) {
 
 // (A kappa)_i / dt = sum_j V_j (a_i - a_j) . grad W_ij + sum_b V_b a_i . grad W_ib (a_b = 0).
 template <class G>
-double accel_divergence(const G& g, const usph_pass_context& c, const usph::kernels::Kernel& k, int32_t i) {
-  const double* a = instance(c).solver.accel.data();
-  const double ai[3] = {a[3 * size_t(i)], a[3 * size_t(i) + 1], a[3 * size_t(i) + 2]};
+[[gnu::always_inline]] inline double accel_divergence(const usph_pass_context& c, int32_t i) {
+  constexpr int D = G::dims;
+  const Dfsph& s = instance(c).solver;
+  const Row r = row<D>(s, c, i);
+  const double* a = s.accel.data();
+  const double ax = a[3 * size_t(i)], ay = a[3 * size_t(i) + 1], az = a[3 * size_t(i) + 2];
   double sum = 0.0;
-  for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
-    const double* aj = a + 3 * size_t(j);
-    sum += (ai[0] - aj[0]) * x + (ai[1] - aj[1]) * y + (ai[2] - aj[2]) * z;
-  });
+#pragma omp simd reduction(+ : sum)
+  for (int32_t q = 0; q < r.count; ++q) {
+    const size_t j = size_t(r.j[q]);
+    double t = (ax - a[3 * j]) * r.gx[q] + (ay - a[3 * j + 1]) * r.gy[q];
+    if constexpr (D == 3) t += (az - a[3 * j + 2]) * r.gz[q];
+    sum += t;
+  }
   return sum;
 }
 
@@ -176,40 +210,41 @@ double accel_divergence(const G& g, const usph_pass_context& c, const usph::kern
 // = 0). Weighted: with the pair weights (the pressure applied), else w = 1 (inside a solve). Uniform: one rest
 // density, so rho0_j / rho0_i = 1 on every particle that takes part.
 template <bool Weighted, bool Uniform>
-void accel_impl(const usph_pass_context& c) {
+[[gnu::always_inline]] inline void accel_impl(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
   const double* kappa_j = s.kappa.data();
   const double* rest_j = s.rest.data();
   const double* partner = s.partner.data();
-  each_active(c, [&](const auto& g, int32_t i, double wi) {
-    const double ki = s.kappa[size_t(i)], rho0 = s.rest[size_t(i)];
+  each_active(c, [&](const auto& g, int32_t i, double wi) USPH_ALWAYS_INLINE {
+    constexpr int D = std::decay_t<decltype(g)>::dims;
+    const Row r = row<D>(s, c, i);
+    const double ki = s.kappa[size_t(i)], inv_rho0 = 1.0 / s.rest[size_t(i)];
     double ax = 0, ay = 0, az = 0;
-    for_each_gradient(g, c, k, i, [&](int32_t j, double x, double y, double z) {
-      const double sum = Uniform ? ki + kappa_j[j] : ki + rest_j[j] / rho0 * kappa_j[j];
-      if constexpr (Weighted) {
-        const double w = usph::sdk::pair_weight(wi, partner[j]);
-        x *= w, y *= w, z *= w;
-      }
-      ax -= sum * x, ay -= sum * y, az -= sum * z;
-    });
-    double* a = s.accel.data() + 3 * size_t(i);
-    a[0] = ax, a[1] = ay, a[2] = az;
+#pragma omp simd reduction(+ : ax, ay, az)
+    for (int32_t q = 0; q < r.count; ++q) {
+      const int32_t j = r.j[q];
+      double sum = Uniform ? ki + kappa_j[j] : ki + rest_j[j] * inv_rho0 * kappa_j[j];
+      if constexpr (Weighted) sum *= usph::sdk::pair_weight(wi, partner[j]);
+      ax -= sum * r.gx[q];
+      ay -= sum * r.gy[q];
+      if constexpr (D == 3) az -= sum * r.gz[q];
+    }
+    double* out = s.accel.data() + 3 * size_t(i);
+    out[0] = ax, out[1] = ay, out[2] = az;
   });
 }
 
 }  // namespace
 
-void dfsph_divergence_source(const usph_pass_context& c) {
+USPH_FLUID_CLONES void dfsph_divergence_source(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
   const int32_t few = c.dimensions == 3 ? 20 : 7;
   clear_range(c);
-  each_active(c, [&](const auto& g, int32_t i, double) {
+  each_active(c, [&](const auto& g, int32_t i, double) USPH_ALWAYS_INLINE {
     const size_t u = size_t(i);
     // With a free surface only compression is corrected, and a particle short of neighbors (at the surface) is
     // left alone; a fluid that fills its domain corrects both signs.
-    const double rate = density_rate(g, c, k, i);
+    const double rate = density_rate<std::decay_t<decltype(g)>>(c, i);
     if (s.two_sided) {
       s.source[u] = rate;
       s.kappa[u] = 0.5 * std::clamp(stored_kappa(c, Dfsph::divergence, i), -0.5, 0.5) / s.dt;
@@ -223,13 +258,12 @@ void dfsph_divergence_source(const usph_pass_context& c) {
   });
 }
 
-void dfsph_density_source(const usph_pass_context& c) {
+USPH_FLUID_CLONES void dfsph_density_source(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
   clear_range(c);
-  each_active(c, [&](const auto& g, int32_t i, double) {
+  each_active(c, [&](const auto& g, int32_t i, double) USPH_ALWAYS_INLINE {
     const size_t u = size_t(i);
-    s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate(g, c, k, i);
+    s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate<std::decay_t<decltype(g)>>(c, i);
     // Warm start: half the last step's value (stored times dt^2), capped as SPlisHSPlasH does.
     const double stored = stored_kappa(c, Dfsph::density, i);
     if (s.two_sided)
@@ -239,7 +273,7 @@ void dfsph_density_source(const usph_pass_context& c) {
   });
 }
 
-void dfsph_accel(const usph_pass_context& c) {
+USPH_FLUID_CLONES void dfsph_accel(const usph_pass_context& c) {
   const bool weighted = instance(c).solver.weighted, uniform = usph::sdk::uniform(c, rest_density);
   if (weighted)
     uniform ? accel_impl<true, true>(c) : accel_impl<true, false>(c);
@@ -253,24 +287,22 @@ namespace {
 double relaxation(const Dfsph& s) { return s.two_sided ? 0.5 : 1.0; }
 }  // namespace
 
-void dfsph_divergence_update(const usph_pass_context& c) {
+USPH_FLUID_CLONES void dfsph_divergence_update(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
-  each_active(c, [&](const auto& g, int32_t i, double) {
+  each_active(c, [&](const auto& g, int32_t i, double) USPH_ALWAYS_INLINE {
     const size_t u = size_t(i);
-    double residual = s.target - s.source[u] - s.dt * accel_divergence(g, c, k, i);
+    double residual = s.target - s.source[u] - s.dt * accel_divergence<std::decay_t<decltype(g)>>(c, i);
     if (!s.two_sided) residual = s.deficient[u] ? 0.0 : std::min(residual, 0.0);
     s.kappa[u] -= relaxation(s) * residual * s.factor[u] / s.dt;
     s.error[u] = std::abs(residual);
   });
 }
 
-void dfsph_density_update(const usph_pass_context& c) {
+USPH_FLUID_CLONES void dfsph_density_update(const usph_pass_context& c) {
   Dfsph& s = instance(c).solver;
-  const auto k = usph::sdk::kernel_of(c);
-  each_active(c, [&](const auto& g, int32_t i, double) {
+  each_active(c, [&](const auto& g, int32_t i, double) USPH_ALWAYS_INLINE {
     const size_t u = size_t(i);
-    double residual = s.target - s.source[u] - s.dt * s.dt * accel_divergence(g, c, k, i);
+    double residual = s.target - s.source[u] - s.dt * s.dt * accel_divergence<std::decay_t<decltype(g)>>(c, i);
     if (!s.two_sided) residual = std::min(residual, 0.0);
     s.kappa[u] -= relaxation(s) * residual * s.factor[u] / (s.dt * s.dt);
     s.error[u] = std::abs(residual);

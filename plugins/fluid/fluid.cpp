@@ -57,9 +57,14 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       in.state.resize(size_t(c.particle_count));
       if (in.dfsph) {
         in.solver.resize(size_t(c.particle_count));
-        in.solver.gradients_ready = c.neighbor_offsets != nullptr;
-        if (c.neighbor_offsets)
-          in.solver.pair_gradient.resize(size_t(c.neighbor_offsets[c.particle_count]) * c.dimensions);
+        // The factor pass stores a gradient per list entry (fluid.hpp): the host builds the lists before this
+        // stage whenever a behavior has pair passes, as this one does.
+        if (!c.neighbor_offsets) {
+          usph::sdk::report(c, USPH_LOG_ERROR, "DFSPH found no neighbor lists at the begin stage (a host bug)");
+          return USPH_INVALID_ARGUMENT;
+        }
+        in.solver.entries = size_t(c.neighbor_offsets[c.particle_count]);
+        in.solver.pair_gradient.resize(in.solver.entries * c.dimensions);
       }
       in.solver.two_sided = usph::sdk::get(c, free_surface, 0) == 0.0;
       return USPH_OK;

@@ -122,15 +122,17 @@ struct Dfsph {
   std::vector<double> accel;      // pressure acceleration from kappa, 3 per particle (x, y, z); 0 where kappa is
   std::vector<double> rest;       // rho0_i on the particles that take part, 0 elsewhere (a boundary's may be NaN)
   std::vector<double> partner;    // what min(w_i, .) turns into the pair weight: w_j, or +inf for a boundary
+  std::vector<double> role;       // set in the begin stage: +V_j (carries the fluid), -V_j (boundary), 0 (neither)
   std::vector<double> error;      // per particle: the residual |min(s - A kappa, 0)| of the last iteration
   std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
-  // Per list entry n (i's neighbor j), `dimensions` values: V_j grad W_ij at the begin stage's positions, without
-  // weights, 0 where j takes no part (beyond the support, coincident, a neighbor without the fluid). The factor
-  // pass in the density stage fills it; each solve iteration's pair loops then stream it instead of gathering j's
-  // position and evaluating sqrt and the kernel. The lists are fixed from the begin stage to the end stage of a
-  // step (ABI contract, 4). 24 bytes per list entry in 3D, 16 in 2D.
+  // Per list entry n (i's neighbor j): V_j grad W_ij at the begin stage's positions, without weights, 0 where j
+  // takes no part (beyond the support, coincident, a neighbor without the fluid); component a at a * entries + n.
+  // The factor pass in the density stage fills it; each solve iteration's pair loops then stream it (unit stride,
+  // vectorized) instead of gathering j's position and evaluating sqrt and the kernel. The lists are fixed from the
+  // begin stage to the end stage of a step (ABI contract, 4). 24 bytes per list entry in 3D, 16 in 2D.
   std::vector<double> pair_gradient;
-  bool gradients_ready = false;
+  size_t entries = 0;
+  const double* gradient(int axis) const { return pair_gradient.data() + size_t(axis) * entries; }
   double dt = 0.0;                // the step the current solve works with
   bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
   bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)

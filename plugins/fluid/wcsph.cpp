@@ -25,6 +25,10 @@ void pack(const usph_pass_context& c) {
   const bool z = c.dimensions == 3;
   for (int32_t i = c.begin; i < c.end; ++i)
     in.packed[size_t(i)] = Packed{c.position[0][i], c.position[1][i], z ? c.position[2][i] : 0.0, v[i]};
+  // DFSPH's factor pass reads whether each neighbor takes part, and how, from one array.
+  if (in.dfsph)
+    for (int32_t i = c.begin; i < c.end; ++i)
+      in.solver.role[size_t(i)] = is_boundary(c, i) ? -v[i] : usph::sdk::weight(c, i) > 0.0 ? v[i] : 0.0;
 }
 
 // ---- density: rho_i = rho0_i sum_j V_j W_ij (number density; boundary volumes after Akinci) ----------------------
@@ -152,7 +156,9 @@ struct Sums {
   double ax = 0, ay = 0, az = 0, sx = 0, sy = 0, sz = 0;
 };
 
-template <class G, bool Xsph, uint32_t Type>
+// Pressure: false under DFSPH, whose force pass keeps the viscous terms only (its pressure, artificial viscosity and
+// wall pressure are 0 there, so the terms dropped are exact zeros).
+template <class G, bool Xsph, bool Pressure, uint32_t Type>
 [[gnu::always_inline]] inline void forces_impl(const usph_pass_context& c, const G& geometry) {
   constexpr bool three = G::dims == 3;
   const auto k = usph::sdk::kernel_of(c);
@@ -200,16 +206,18 @@ template <class G, bool Xsph, uint32_t Type>
       g.vx[q] = si.vx - sj.vx;
       g.vy[q] = si.vy - sj.vy;
       if constexpr (three) g.vz[q] = si.vz - sj.vz;
-      g.pressure_term[q] = sj.pressure_term;
-      g.mirror[q] = sj.mirror;
+      if constexpr (Pressure) {
+        g.pressure_term[q] = sj.pressure_term;
+        g.mirror[q] = sj.mirror;
+        g.av[q] = sj.av;
+        g.wall_pressure[q] = sj.wall_pressure;
+      }
       g.boundary_volume[q] = sj.boundary_volume;
       g.visc_volume[q] = sj.visc_volume;
       g.visc_nu[q] = sj.visc_nu;
       g.nu_b2[q] = sj.nu_b2;
       g.mass[q] = sj.mass;
-      g.av[q] = sj.av;
       g.weight[q] = sj.weight;
-      g.wall_pressure[q] = sj.wall_pressure;
     };
     auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
       // Locals seeded with the running sums (a reduction cannot name a captured variable).
@@ -237,21 +245,28 @@ template <class G, bool Xsph, uint32_t Type>
         const double wr = (g.weight[q] - wij) * g.mass[q] * inv_m * own_volume;
         const double vb = g.boundary_volume[q];
         const double vv = g.visc_volume[q];
-        const double against = own_wall + (g.wall_pressure[q] >= 0.0 ? g.wall_pressure[q] : pr) * inv_rho0;
-        const double press = wij * (own + g.pressure_term[q] * inv_m) + wb * vb * against + wr * g.mirror[q];
         // Morris et al. 1997, eq. 8 with mu = rho nu: m_j (nu_i / rho_j + nu_j / rho_i) (x_ij . grad W) /
         // (r^2 + 0.01 h^2) v_ij, symmetric in i and j so that momentum is conserved; boundaries: 2 nu_b V_b.
         const double visc_coef = wij * (nu * vv + g.visc_nu[q] * g.mass[q] * inv_rho) + wb * nu_b2 * vb + wr * g.nu_b2[q];
         const double visc = visc_coef * f * r2 * inv_den;
         const double vx = g.vx[q], vy = g.vy[q], vz = three ? g.vz[q] : 0.0;
-        const double vdotx = three ? vx * dx + vy * dy + vz * dz : vx * dx + vy * dy;
-        // a_i -= m_j Pi_ij grad W, Pi_ij = -alpha h c_avg v.x / (rho_avg (r^2 + eps h^2)) for approaching pairs,
-        // with 1 / rho_avg taken as the mean of 1/rho_i and 1/rho_j (symmetric, no division per pair).
-        const double art_coef = wij * 0.25 * (av + g.av[q]) * (g.mass[q] * inv_rho + vv) + wb * av * vb + wr * g.av[q];
-        const double artificial = art_coef * std::min(vdotx, 0.0) * inv_den * f;
-        ax += (artificial - press * f) * dx + visc * vx;
-        ay += (artificial - press * f) * dy + visc * vy;
-        if constexpr (three) az += (artificial - press * f) * dz + visc * vz;
+        if constexpr (Pressure) {
+          const double against = own_wall + (g.wall_pressure[q] >= 0.0 ? g.wall_pressure[q] : pr) * inv_rho0;
+          const double press = wij * (own + g.pressure_term[q] * inv_m) + wb * vb * against + wr * g.mirror[q];
+          const double vdotx = three ? vx * dx + vy * dy + vz * dz : vx * dx + vy * dy;
+          // a_i -= m_j Pi_ij grad W, Pi_ij = -alpha h c_avg v.x / (rho_avg (r^2 + eps h^2)) for approaching pairs,
+          // with 1 / rho_avg taken as the mean of 1/rho_i and 1/rho_j (symmetric, no division per pair).
+          const double art_coef =
+              wij * 0.25 * (av + g.av[q]) * (g.mass[q] * inv_rho + vv) + wb * av * vb + wr * g.av[q];
+          const double artificial = art_coef * std::min(vdotx, 0.0) * inv_den * f;
+          ax += (artificial - press * f) * dx + visc * vx;
+          ay += (artificial - press * f) * dy + visc * vy;
+          if constexpr (three) az += (artificial - press * f) * dz + visc * vz;
+        } else {
+          ax += visc * vx;
+          ay += visc * vy;
+          if constexpr (three) az += visc * vz;
+        }
         if constexpr (Xsph) {
           // Monaghan 1989: v_i += eps sum_j m_j (1/rho)_avg (v_j - v_i) W_ij over fluid neighbors, with the pair
           // mean of 1/rho as in the artificial viscosity, so that the correction conserves momentum.
@@ -288,7 +303,10 @@ template <uint32_t Type>
   const bool x = xsph_on(c);
   usph::sdk::with_geometry(c, [&](const auto& geometry) USPH_ALWAYS_INLINE {
     using G = std::decay_t<decltype(geometry)>;
-    x ? forces_impl<G, true, Type>(c, geometry) : forces_impl<G, false, Type>(c, geometry);
+    if (instance(c).dfsph)
+      x ? forces_impl<G, true, false, Type>(c, geometry) : forces_impl<G, false, false, Type>(c, geometry);
+    else
+      x ? forces_impl<G, true, true, Type>(c, geometry) : forces_impl<G, false, true, Type>(c, geometry);
   });
 }
 
