@@ -51,9 +51,9 @@ bool active(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c,
 // a row need no test and vectorize (gathers of j's values).
 struct Row {
   const int32_t* j;
-  const double* gx;
-  const double* gy;
-  const double* gz;  // null in 2D
+  const float* gx;
+  const float* gy;
+  const float* gz;  // null in 2D
   int32_t count;
 };
 
@@ -86,7 +86,9 @@ namespace {
 constexpr int kBlock = 64;
 
 // Evaluates V_j grad W_ij for i's list entries in blocks (0 for an entry that takes no part: role 0, beyond the
-// support, coincident), stores them for the solves and sums the factor's terms.
+// support, coincident), stores them for the solves and sums the factor's terms. It also sums the density, as the
+// WCSPH density pass would (every neighbor's volume, wcsph.cpp), which under DFSPH leaves that pass: one gather of
+// the neighbors' positions instead of two.
 template <class G, uint32_t Type>
 [[gnu::always_inline]] inline void factor_impl(const usph_pass_context& c, const G& geometry) {
   constexpr int D = G::dims;
@@ -95,41 +97,46 @@ template <class G, uint32_t Type>
   const auto k = usph::sdk::kernel_of(c);
   // Below this the particle is alone: no pressure (SPlisHSPlasH's m_eps, made relative to the spacing).
   const double eps = 1e-6 / (c.spacing * c.spacing);
-  const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
-  const usph::sdk::PackedPositions<Packed> positions{in.packed.data()};
+  const double h2 = k.support_sq, quarter_h2 = 0.25 * h2, w0 = k.value(0.0);
+  const Packed* p = in.packed.data();
+  const usph::sdk::PackedPositions<Packed> positions{p};
   const double* role = s.role.data();
-  double* store[3] = {s.pair_gradient.data(), s.pair_gradient.data() + s.entries,
-                      D == 3 ? s.pair_gradient.data() + 2 * s.entries : nullptr};
+  float* store[3] = {s.pair_gradient.data(), s.pair_gradient.data() + s.entries,
+                     D == 3 ? s.pair_gradient.data() + 2 * s.entries : nullptr};
   usph::sdk::NeighborBlock<kBlock> nb;
   alignas(64) double part[kBlock];
+  alignas(64) double volume[kBlock];
   for (int32_t i = c.begin; i < c.end; ++i) {
     s.factor[size_t(i)] = 0.0;
     if (!active(c, i)) continue;
-    double gx = 0, gy = 0, gz = 0, sum = 0;
+    double gx = 0, gy = 0, gz = 0, sum = 0, number = p[i].volume * w0;
     int32_t n = c.neighbor_offsets[i];
-    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE { part[q] = role[j]; };
+    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE { part[q] = role[j], volume[q] = p[j].volume; };
     auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
-      double sx = gx, sy = gy, sz = gz, ss = sum;
-      double* out0 = store[0] + n;
-      double* out1 = store[1] + n;
-      double* out2 = D == 3 ? store[2] + n : nullptr;
-#pragma omp simd reduction(+ : sx, sy, sz, ss)
+      double sx = gx, sy = gy, sz = gz, ss = sum, sn = number;
+      float* out0 = store[0] + n;
+      float* out1 = store[1] + n;
+      float* out2 = D == 3 ? store[2] + n : nullptr;
+#pragma omp simd reduction(+ : sx, sy, sz, ss, sn)
       for (int q = 0; q < count; ++q) {
-        const bool inside = b.r2[q] < h2 && b.r2[q] > 0.0 && part[q] != 0.0;
-        const double r = std::sqrt(inside ? b.r2[q] : quarter_h2);
+        const bool in_support = b.r2[q] < h2;
+        const bool inside = in_support && b.r2[q] > 0.0 && part[q] != 0.0;
+        const double r = std::sqrt(in_support ? b.r2[q] : quarter_h2);
+        sn += in_support ? volume[q] * k.template value_in_support<Type>(r * k.inv_support) : 0.0;
         const double dw = k.template derivative_over_r_in_support<Type>(r * k.inv_support, 1.0 / r);
         const double v = inside ? std::abs(part[q]) * dw : 0.0;
         const double x = v * b.dx[q], y = v * b.dy[q], z = D == 3 ? v * b.dz[q] : 0.0;
-        out0[q] = x;
-        out1[q] = y;
-        if constexpr (D == 3) out2[q] = z;
+        out0[q] = float(x);
+        out1[q] = float(y);
+        if constexpr (D == 3) out2[q] = float(z);
         sx += x, sy += y, sz += z;
         ss += part[q] > 0.0 ? x * x + y * y + z * z : 0.0;
       }
-      gx = sx, gy = sy, gz = sz, sum = ss;
+      gx = sx, gy = sy, gz = sz, sum = ss, number = sn;
       n += count;
     };
     usph::sdk::for_each_neighbor_block(geometry, c, i, positions, nb, gather, compute);
+    c.density[i] = usph::sdk::get(c, rest_density, i) * number;
     sum += gx * gx + gy * gy + gz * gz;
     s.factor[size_t(i)] = sum > eps ? 1.0 / sum : 0.0;
   }

@@ -129,10 +129,11 @@ struct Dfsph {
   // takes no part (beyond the support, coincident, a neighbor without the fluid); component a at a * entries + n.
   // The factor pass in the density stage fills it; each solve iteration's pair loops then stream it (unit stride,
   // vectorized) instead of gathering j's position and evaluating sqrt and the kernel. The lists are fixed from the
-  // begin stage to the end stage of a step (ABI contract, 4). 24 bytes per list entry in 3D, 16 in 2D.
-  std::vector<double> pair_gradient;
+  // begin stage to the end stage of a step (ABI contract, 4). Stored in float (relative error 6e-8, far below the
+  // solves' tolerances; the sums are in double): 12 bytes per list entry in 3D, 8 in 2D.
+  std::vector<float> pair_gradient;
   size_t entries = 0;
-  const double* gradient(int axis) const { return pair_gradient.data() + size_t(axis) * entries; }
+  const float* gradient(int axis) const { return pair_gradient.data() + size_t(axis) * entries; }
   double dt = 0.0;                // the step the current solve works with
   bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
   bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)

@@ -71,6 +71,8 @@ template <uint32_t Type>
 }  // namespace
 
 USPH_FLUID_CLONES void density(const usph_pass_context& c) {
+  // DFSPH sums the density in its factor pass (dfsph.cpp), which gathers the same neighbors.
+  if (instance(c).dfsph) return;
   c.kernel == USPH_KERNEL_WENDLAND_C2 ? density_for_kernel<USPH_KERNEL_WENDLAND_C2>(c)
                                       : density_for_kernel<USPH_KERNEL_CUBIC_SPLINE>(c);
 }
