@@ -305,10 +305,11 @@ template <uint32_t Type>
   const bool x = xsph_on(c);
   usph::sdk::with_geometry(c, [&](const auto& geometry) USPH_ALWAYS_INLINE {
     using G = std::decay_t<decltype(geometry)>;
-    if (instance(c).dfsph)
-      x ? forces_impl<G, true, false, Type>(c, geometry) : forces_impl<G, false, false, Type>(c, geometry);
-    else
-      x ? forces_impl<G, true, true, Type>(c, geometry) : forces_impl<G, false, true, Type>(c, geometry);
+    // DFSPH's viscous-only loop for its common case (no XSPH, no periodic axis), compiled only there to keep the
+    // build short; elsewhere DFSPH runs the full loop, whose pressure terms are exact zeros for it.
+    if constexpr (!G::periodic)
+      if (instance(c).dfsph && !x) return forces_impl<G, false, false, Type>(c, geometry);
+    x ? forces_impl<G, true, true, Type>(c, geometry) : forces_impl<G, false, true, Type>(c, geometry);
   });
 }
 
