@@ -119,7 +119,7 @@ struct Dfsph {
   std::vector<double> factor;     // alpha_i (Bender & Koschier 2017, eq. 11), in the SDK's volume form
   std::vector<double> source;     // divergence: max(D rho/Dt / rho0, 0); density: rho*/rho0 after the forces
   std::vector<double> kappa;      // the current solve's kappa (m^2/s^2); 0 on particles that do not take part
-  std::vector<double> accel;      // pressure acceleration from kappa, 3 per particle (x, y, z); 0 where kappa is
+  std::vector<double> accel;      // pressure acceleration from kappa, 3 per particle (x, y, z); 0 likewise
   std::vector<double> rest;       // rho0_i on the particles that take part, 0 elsewhere (a boundary's may be NaN)
   std::vector<double> partner;    // what min(w_i, .) turns into the pair weight: w_j, or +inf for a boundary
   std::vector<double> role;       // set in the begin stage: +V_j (carries the fluid), -V_j (boundary), 0 (neither)
