@@ -7,11 +7,12 @@
 // kappa_i -= min(s_i - (A kappa)_i, 0) alpha_i / dt^k. Pair terms carry the pair weight min(w_i, w_j), boundary
 // terms w_i, as in WCSPH.
 //
-// How it sits in the host's stages: alpha in the density stage (a pass); the divergence solve from the state hook
+// How it sits in the host's stages: alpha (and the density) in the density stage (a pass, which also stores
+// V_j grad W_ij per list entry for the solves' loops, fluid.hpp); the divergence solve from the state hook
 // (before the equation-of-state pass packs the velocities for the viscous forces), with the previous step's dt;
 // the constant-density solve from the integrate hook, after the host's v += dt a, x += dt v with the non-pressure
-// accelerations: it corrects v by dt a_p and x by dt^2 a_p. Its pair passes use the positions packed in the begin
-// stage, so every sum sees the neighborhood of the lists.
+// accelerations: it corrects v by dt a_p and x by dt^2 a_p. The stored gradients are those of the positions packed
+// in the begin stage, so every sum sees the neighborhood of the lists.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
