@@ -84,8 +84,6 @@ double& stored_kappa(const usph_pass_context& c, Dfsph::Mode mode, int32_t i) {
 
 namespace {
 
-constexpr int kBlock = 64;
-
 // Evaluates V_j grad W_ij for i's list entries in blocks (0 for an entry that takes no part: role 0, beyond the
 // support, coincident), stores them for the solves and sums the factor's terms. It also sums the density, as the
 // WCSPH density pass would (every neighbor's volume, wcsph.cpp), which under DFSPH leaves that pass: one gather of

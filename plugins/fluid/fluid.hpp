@@ -95,6 +95,9 @@ inline constexpr auto volume = usph::sdk::channel_handle<usph_real>(channels, "f
 inline constexpr auto xsph_dv = usph::sdk::channel_handle<usph_real>(channels, "fluid_xsph_dv");
 inline constexpr auto kappa = usph::sdk::channel_handle<usph_real>(channels, "fluid_kappa");
 
+// Neighbors per block of the blocked pair loops (wcsph.cpp, dfsph.cpp's factor pass).
+inline constexpr int kBlock = 64;
+
 // Per-neighbor data gathered in the pair loops, packed so one neighbor is one or two cache lines.
 struct Packed {
   double x, y, z, volume;

@@ -12,11 +12,6 @@
 
 namespace usph_fluid {
 
-namespace {
-// Neighbors per block of the pair loops.
-constexpr int kBlock = 64;
-}  // namespace
-
 // ---- begin: pack positions and volumes -----------------------------------------------------------------------
 
 void pack(const usph_pass_context& c) {
