@@ -33,6 +33,7 @@ void Dfsph::resize(size_t n) {
   role.resize(n);
   error.resize(n);
   deficient.resize(n);
+  force_compression.resize(n);
 }
 
 namespace {
@@ -159,24 +160,30 @@ USPH_FLUID_CLONES void dfsph_factor(const usph_pass_context& c) {
 
 namespace {
 
-// sum_j V_j (v_i - v_j) . grad W_ij: the density change rate over rho0 (boundary velocities are the walls').
+// sum_j V_j (f_i - f_j) . grad W_ij for a per-particle vector field f (boundary values are the walls').
 template <class G>
-[[gnu::always_inline]] inline double density_rate(const usph_pass_context& c, int32_t i) {
+[[gnu::always_inline]] inline double compression_rate(const usph_pass_context& c, double* const* f, int32_t i) {
   constexpr int D = G::dims;
   const Row r = row<D>(instance(c).solver, c, i);
-  const double* v0 = c.velocity[0];
-  const double* v1 = c.velocity[1];
-  const double* v2 = D == 3 ? c.velocity[2] : v1;
-  const double vx = v0[i], vy = v1[i], vz = D == 3 ? v2[i] : 0.0;
+  const double* f0 = f[0];
+  const double* f1 = f[1];
+  const double* f2 = D == 3 ? f[2] : f1;
+  const double fx = f0[i], fy = f1[i], fz = D == 3 ? f2[i] : 0.0;
   double rate = 0.0;
 #pragma omp simd reduction(+ : rate)
   for (int32_t q = 0; q < r.count; ++q) {
     const int32_t j = r.j[q];
-    double t = (vx - v0[j]) * r.gx[q] + (vy - v1[j]) * r.gy[q];
-    if constexpr (D == 3) t += (vz - v2[j]) * r.gz[q];
+    double t = (fx - f0[j]) * r.gx[q] + (fy - f1[j]) * r.gy[q];
+    if constexpr (D == 3) t += (fz - f2[j]) * r.gz[q];
     rate += t;
   }
   return rate;
+}
+
+// The density change rate over rho0: the compression rate of the velocities.
+template <class G>
+[[gnu::always_inline]] inline double density_rate(const usph_pass_context& c, int32_t i) {
+  return compression_rate<G>(c, c.velocity, i);
 }
 
 // Resets the solve's arrays of the range; what the pair loops gather from j (rest, partner) is set here too.
@@ -187,6 +194,7 @@ void clear_range(const usph_pass_context& c) {
     s.source[u] = s.kappa[u] = s.error[u] = 0.0;
     s.accel[3 * u] = s.accel[3 * u + 1] = s.accel[3 * u + 2] = 0.0;
     s.deficient[u] = 0;
+    s.force_compression[u] = 0.0;
     const bool takes_part = active(c, i);
     s.rest[u] = takes_part ? usph::sdk::get(c, rest_density, i) : 0.0;
     s.partner[u] = is_boundary(c, i) ? std::numeric_limits<double>::infinity() : usph::sdk::weight(c, i);
@@ -269,7 +277,9 @@ USPH_FLUID_CLONES void dfsph_density_source(const usph_pass_context& c) {
   clear_range(c);
   each_active(c, [&](const auto& g, int32_t i, double) USPH_ALWAYS_INLINE {
     const size_t u = size_t(i);
-    s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate<std::decay_t<decltype(g)>>(c, i);
+    using G = std::decay_t<decltype(g)>;
+    s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate<G>(c, i);
+    s.force_compression[u] = std::max(compression_rate<G>(c, c.acceleration, i), 0.0);
     // Warm start: half the last step's value (stored times dt^2), capped as SPlisHSPlasH does.
     const double stored = stored_kappa(c, Dfsph::density, i);
     if (s.two_sided)
@@ -453,6 +463,7 @@ usph_status dfsph_density_solve(const usph_pass_context& c) {
   s.mode = Dfsph::density;
   s.dt = c.dt;
   if (const usph_status st = run(c, pass_density_source); st != USPH_OK) return st;
+  s.max_force_compression = *std::max_element(s.force_compression.begin(), s.force_compression.end());
   s.target = s.two_sided ? mean_of(c, s.source) : 1.0;
   const double tolerance = usph::sdk::get(c, density_tolerance, 0);
   const SolveResult r = iterate(c, pass_density_update, tolerance, 2);

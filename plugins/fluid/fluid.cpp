@@ -95,16 +95,21 @@ usph_status summary(void* p, char* buf, uint32_t size) {
   return USPH_OK;
 }
 
-// DFSPH: the non-pressure accelerations compress the fluid by about |a| dt^2 / d in a step, which the
-// constant-density solve must remove; beyond a few times its tolerance its Jacobi iteration, which builds a deep
-// column's pressure slowly, leaves the bottom compressed and the column erupts (a 0.5 m column at rest with
-// water's viscosity, d = 2 cm: 48 J of kinetic energy after 0.1 s at dt = 0.01 s). So |a| dt^2 / d is kept at
-// most 10 x density_tolerance, |a| the largest non-pressure acceleration of the last step (amax2 its square) and at
-// least reference_gravity (the first step has none yet).
+// DFSPH: the non-pressure accelerations compress the fluid in a step by dt^2 sum_j V_j (a_i - a_j) . grad W_ij
+// (Dfsph::force_compression), which the constant-density solve must remove; beyond a few times its tolerance its
+// Jacobi iteration, which builds a deep column's pressure slowly, leaves the bottom compressed and the column erupts
+// (a 0.5 m column at rest with water's viscosity, d = 2 cm: 48 J of kinetic energy after 0.1 s at dt = 0.01 s).
+// So the last density solve's largest is kept at most 7 x density_tolerance. Gravity compresses only against a
+// wall: at rest the largest is the floor layer's, about 0.7 g / d, so this is the step the first step's bound,
+// |a| dt^2 / d at most 10 x the tolerance (|a| the largest non-pressure acceleration, amax2 its square, at least
+// reference_gravity), gives there; a shear or a fall far from the walls is not held back by it.
 double dfsph_compression_dt(const usph_pass_context& c, double amax2) {
+  const double tolerance = usph::sdk::get(c, density_tolerance, 0);
+  const double rate = instance(c).solver.max_force_compression;
+  if (rate >= 0.0) return rate > 0.0 ? std::sqrt(7.0 * tolerance / rate) : std::numeric_limits<double>::infinity();
   const double accel = std::max(std::sqrt(amax2), usph::sdk::get(c, reference_gravity, 0));
   if (!(accel > 0.0)) return std::numeric_limits<double>::infinity();
-  return std::sqrt(10.0 * usph::sdk::get(c, density_tolerance, 0) * c.spacing / accel);
+  return std::sqrt(10.0 * tolerance * c.spacing / accel);
 }
 
 // Acoustic limit dt <= cfl h / (c + |v|max) and viscous limit dt <= 0.125 h^2 / nu (refdata/README.md).
@@ -132,7 +137,7 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.3.0",
+      "fluid", "1.3.1",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "
@@ -171,6 +176,7 @@ void Instance::save(usph::sdk::StateWriter& w) const {
   w.put(int32_t(s.max_divergence_iterations));
   w.put(uint8_t(s.warned_density));
   w.put(uint8_t(s.warned_divergence));
+  w.put(s.max_force_compression);
 }
 
 void Instance::load(usph::sdk::StateReader& r) {
@@ -183,6 +189,7 @@ void Instance::load(usph::sdk::StateReader& r) {
   s.max_divergence_iterations = r.get<int32_t>("a DFSPH counter");
   s.warned_density = r.get<uint8_t>("a DFSPH flag") != 0;
   s.warned_divergence = r.get<uint8_t>("a DFSPH flag") != 0;
+  s.max_force_compression = r.get<double>("the DFSPH step bound's compression");
 }
 
 }  // namespace usph_fluid

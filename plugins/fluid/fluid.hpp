@@ -128,6 +128,9 @@ struct Dfsph {
   std::vector<double> role;       // set in the begin stage: +V_j (carries the fluid), -V_j (boundary), 0 (neither)
   std::vector<double> error;      // per particle: the residual |min(s - A kappa, 0)| of the last iteration
   std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
+  // max(sum_j V_j (a_i - a_j) . grad W_ij, 0) for the non-pressure accelerations a: the compression they cause in a
+  // step is this times dt^2 (1/s^2); a uniform acceleration (gravity) compresses only against walls
+  std::vector<double> force_compression;
   // Per list entry n (i's neighbor j): V_j grad W_ij at the begin stage's positions, without weights, 0 where j
   // takes no part (beyond the support, coincident, a neighbor without the fluid); component a at a * entries + n.
   // The factor pass in the density stage fills it; each solve iteration's pair loops then stream it (unit stride,
@@ -141,6 +144,7 @@ struct Dfsph {
   bool weighted = false;          // the pressure acceleration with pair weights (when applied), or without
   bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)
   double target = 1.0;            // what the source is driven to: rho0 (1) or 0, or with two_sided its mean
+  double max_force_compression = -1.0;  // its largest value in the last density solve; < 0 before the first
   int64_t density_solves = 0, divergence_solves = 0, density_iterations = 0, divergence_iterations = 0;
   int max_density_iterations = 0, max_divergence_iterations = 0;
   bool warned_density = false, warned_divergence = false;

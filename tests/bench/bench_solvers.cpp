@@ -3,7 +3,9 @@
 // particles, steps, mean dt, ms per step, wall seconds per simulated second, the largest density error sampled every
 // 10 ms of simulated time (max over fluid particles of rho/rho0 - 1 at the start of a step), and the solver's own
 // summary (DFSPH's iteration counts). Asserts nothing about time.
-// Usage: bench_solvers [--solvers wcsph,dfsph] [--simulate 0.5] [--threads 2] [--spacing 0.02]
+// Usage: bench_solvers [--solvers wcsph,dfsph] [--simulate 0.5] [--threads 2] [--spacing 0.02] [--cfl 0.25]
+// --cfl 0.4 is SPlisHSPlasH's own bound on its stock scene: dt = cflFactor 0.4 (2 r) / v_max with cflFactor 1 in
+// data/Scenes/DamBreakModel.json, which is usph's cfl h / v_max at h = 2 r (support factor 2).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -19,7 +21,7 @@
 
 namespace {
 
-void run(const std::string& solver, double simulate, double spacing, int threads) {
+void run(const std::string& solver, double simulate, double spacing, double cfl, int threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
   usph::host::PluginLoader loader;
   loader.add_search_dir(USPH_PLUGIN_DIR);
@@ -27,6 +29,7 @@ void run(const std::string& solver, double simulate, double spacing, int threads
       usph::host::parse_scene(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak3d_bench.yaml");
   scene.spacing = spacing;
   scene.end = simulate;
+  if (cfl > 0.0) scene.cfl = cfl;
   for (auto& b : scene.behaviors)
     if (b.name == "water") b.node["pressure_solver"] = solver;
   usph::host::resolve_scene(scene, loader);
@@ -55,7 +58,7 @@ void run(const std::string& solver, double simulate, double spacing, int threads
 
 int main(int argc, char** argv) {
   std::vector<std::string> solvers{"wcsph", "dfsph"};
-  double simulate = 0.5, spacing = 0.02;
+  double simulate = 0.5, spacing = 0.02, cfl = 0.0;  // cfl 0: the scene's
   int threads = 2;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -66,8 +69,16 @@ int main(int argc, char** argv) {
     } else if (a == "--simulate") simulate = std::atof(argv[i + 1]);
     else if (a == "--threads") threads = std::atoi(argv[i + 1]);
     else if (a == "--spacing") spacing = std::atof(argv[i + 1]);
+    else if (a == "--cfl") {
+      cfl = std::atof(argv[i + 1]);
+      if (!(cfl > 0.0 && cfl <= 10.0)) {
+        std::fprintf(stderr, "bench_solvers: --cfl must be in (0, 10], got '%s'\n", argv[i + 1]);
+        return 2;
+      }
+    }
     else {
-      std::fprintf(stderr, "usage: bench_solvers [--solvers wcsph,dfsph] [--simulate T] [--threads N] [--spacing d]\n");
+      std::fprintf(stderr,
+                   "usage: bench_solvers [--solvers wcsph,dfsph] [--simulate T] [--threads N] [--spacing d] [--cfl c]\n");
       return 2;
     }
   }
@@ -75,12 +86,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_solvers: --simulate and --spacing must be > 0, --threads >= 1\n");
     return 2;
   }
-  std::printf("dambreak3d_bench.yaml at d = %g m for %g s of simulated time, %d threads\n", spacing, simulate, threads);
+  std::printf("dambreak3d_bench.yaml at d = %g m for %g s of simulated time, %d threads, cfl %s\n", spacing, simulate,
+              threads, cfl > 0.0 ? std::to_string(cfl).c_str() : "the scene's");
   std::printf("%7s %9s %7s %10s %9s %11s %10s  %s\n", "solver", "fluid", "steps", "mean dt", "ms/step", "wall/sim s",
               "max rho err", "summary");
   for (const auto& s : solvers) {
     try {
-      run(s, simulate, spacing, threads);
+      run(s, simulate, spacing, cfl, threads);
     } catch (const std::exception& e) {
       // A scene or plugin error (an unknown solver name is the scene's enum error): said, not a crash.
       std::fprintf(stderr, "bench_solvers: %s: %s\n", s.c_str(), e.what());
