@@ -101,48 +101,48 @@ void Channel::resize_ragged(std::span<const int32_t> counts) {
   resize_flat(total);
 }
 
+namespace {
 template <class T>
-void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old) {
-  std::vector<T>& out = [&]() -> std::vector<T>& {
-    if constexpr (std::is_same_v<T, double>) return scratch_reals_;
-    else if constexpr (std::is_same_v<T, int32_t>) return scratch_ints_;
-    else return scratch_longs_;
-  }();
-  out.resize(v.size());
+void parallel_copy(const T* from, int64_t n, T* to) {
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, parallel_grain), [&](const tbb::blocked_range<int64_t>& r) {
+    std::copy(from + r.begin(), from + r.end(), to + r.begin());
+  });
+}
+}  // namespace
+
+template <class T>
+void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::vector<T>& scratch) {
   const int64_t n = elements_;
+  scratch.resize(size_t(n));
+  T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
-    const T* src = v.data() + c * n;
-    T* dst = out.data() + c * n;
+    T* column = v.data() + c * n;
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, parallel_grain), [&](const tbb::blocked_range<int64_t>& r) {
-      for (int64_t i = r.begin(); i < r.end(); ++i) dst[i] = src[new_to_old[size_t(i)]];
+      for (int64_t i = r.begin(); i < r.end(); ++i) tmp[i] = column[new_to_old[size_t(i)]];
     });
+    parallel_copy(tmp, n, column);
   }
-  v.swap(out);
 }
 
 template <class T>
 void Channel::permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_old,
-                             const std::vector<int32_t>& new_offsets) {
-  std::vector<T>& out = [&]() -> std::vector<T>& {
-    if constexpr (std::is_same_v<T, double>) return scratch_reals_;
-    else if constexpr (std::is_same_v<T, int32_t>) return scratch_ints_;
-    else return scratch_longs_;
-  }();
-  out.resize(v.size());
+                             const std::vector<int32_t>& new_offsets, std::vector<T>& scratch) {
   const int64_t n = elements_;
   const int64_t particles = int64_t(new_to_old.size());
+  scratch.resize(size_t(n));
+  T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
-    const T* src = v.data() + c * n;
-    T* dst = out.data() + c * n;
+    T* column = v.data() + c * n;
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, particles, parallel_grain / 8),
                       [&](const tbb::blocked_range<int64_t>& r) {
                         for (int64_t i = r.begin(); i < r.end(); ++i) {
                           const int32_t o = new_to_old[size_t(i)];
-                          std::copy(src + offsets_[size_t(o)], src + offsets_[size_t(o) + 1], dst + new_offsets[size_t(i)]);
+                          std::copy(column + offsets_[size_t(o)], column + offsets_[size_t(o) + 1],
+                                    tmp + new_offsets[size_t(i)]);
                         }
                       });
+    parallel_copy(tmp, n, column);
   }
-  v.swap(out);
 }
 
 void Channel::remap_indices(std::span<const int32_t> old_to_new) {
@@ -155,27 +155,28 @@ void Channel::remap_indices(std::span<const int32_t> old_to_new) {
   });
 }
 
-void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new) {
+void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new,
+                      PermuteScratch& scratch) {
   if (spec_.ragged) {
-    std::vector<int32_t>& next = scratch_offsets_;
+    std::vector<int32_t>& next = scratch.offsets;
     next.assign(new_to_old.size() + 1, 0);
     for (size_t i = 0; i < new_to_old.size(); ++i) {
       const int32_t o = new_to_old[i];
       next[i + 1] = next[i] + (offsets_[size_t(o) + 1] - offsets_[size_t(o)]);
     }
     switch (spec_.type) {
-      case ChannelType::real: permute_ragged(reals_, new_to_old, next); break;
+      case ChannelType::real: permute_ragged(reals_, new_to_old, next, scratch.reals); break;
       case ChannelType::int32:
-      case ChannelType::particle_index: permute_ragged(ints_, new_to_old, next); break;
-      case ChannelType::int64: permute_ragged(longs_, new_to_old, next); break;
+      case ChannelType::particle_index: permute_ragged(ints_, new_to_old, next, scratch.ints); break;
+      case ChannelType::int64: permute_ragged(longs_, new_to_old, next, scratch.longs); break;
     }
     offsets_.swap(next);
   } else {
     switch (spec_.type) {
-      case ChannelType::real: permute_flat(reals_, new_to_old); break;
+      case ChannelType::real: permute_flat(reals_, new_to_old, scratch.reals); break;
       case ChannelType::int32:
-      case ChannelType::particle_index: permute_flat(ints_, new_to_old); break;
-      case ChannelType::int64: permute_flat(longs_, new_to_old); break;
+      case ChannelType::particle_index: permute_flat(ints_, new_to_old, scratch.ints); break;
+      case ChannelType::int64: permute_flat(longs_, new_to_old, scratch.longs); break;
     }
   }
   if (spec_.type == ChannelType::particle_index) remap_indices(old_to_new);
@@ -277,7 +278,7 @@ void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   for (size_t i = 0; i < new_to_old.size(); ++i) old_to_new_[size_t(new_to_old[i])] = int32_t(i);
   // Scratch channels are recomputed every step: their stale contents need not follow the particles.
   for (Channel& c : channels_)
-    if (c.spec().persistent || c.spec().ragged) c.permute(new_to_old, old_to_new_);
+    if (c.spec().persistent || c.spec().ragged) c.permute(new_to_old, old_to_new_, permute_scratch_);
 }
 
 }  // namespace usph::core

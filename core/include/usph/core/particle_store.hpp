@@ -74,15 +74,24 @@ class Channel {
   // has checked the lengths (a checkpoint's loader).
   void assign(int64_t elements, std::vector<int32_t> offsets, const void* data);
 
-  // new_to_old[i] is the old index of the particle that becomes i; old_to_new its inverse.
-  void permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new);
+  // Gather buffers that every channel of a store shares: one component of one channel at a time, so a store's
+  // permutation needs n elements of each type beside its data, not a second copy of every channel.
+  struct PermuteScratch {
+    std::vector<double> reals;
+    std::vector<int32_t> ints;
+    std::vector<int64_t> longs;
+    std::vector<int32_t> offsets;
+  };
+  // new_to_old[i] is the old index of the particle that becomes i; old_to_new its inverse. The data stay where
+  // they are (each component is gathered into the scratch and copied back), so pointers to them stay valid.
+  void permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new, PermuteScratch& scratch);
 
  private:
   template <class T>
-  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old);
+  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::vector<T>& scratch);
   template <class T>
   void permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_old,
-                      const std::vector<int32_t>& new_offsets);
+                      const std::vector<int32_t>& new_offsets, std::vector<T>& scratch);
   void remap_indices(std::span<const int32_t> old_to_new);
 
   ChannelSpec spec_;
@@ -91,11 +100,6 @@ class Channel {
   std::vector<int32_t> ints_;
   std::vector<int64_t> longs_;
   std::vector<int32_t> offsets_;
-  // Reused gather buffers: a steady-state permute allocates nothing.
-  std::vector<double> scratch_reals_;
-  std::vector<int32_t> scratch_ints_;
-  std::vector<int64_t> scratch_longs_;
-  std::vector<int32_t> scratch_offsets_;
 };
 
 using ChannelId = int32_t;
@@ -143,6 +147,7 @@ class ParticleStore {
   std::vector<Channel> channels_;
   int32_t size_ = 0;
   std::vector<int32_t> old_to_new_;
+  Channel::PermuteScratch permute_scratch_;  // reused: a steady-state permute allocates nothing
 };
 
 }  // namespace usph::core
