@@ -222,3 +222,58 @@ TEST(NeighborGrid, ResortAfterSmallMovesEqualsAFullSort) {
     EXPECT_EQ(warm.last_sort_identity(), share == 0.0) << "share moved " << share;
   }
 }
+
+// The lists are written into regions reserved from the last build's sizes and then closed up; a region that
+// overflows sends its block through a buffer. Whatever the history (lists that grow far past the reserve as
+// particles crowd together, a store that grows, lists that shrink), every build must equal a fresh grid's first
+// build (which counts before it lists) entry for entry, and the brute-force search as a set.
+TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  GridSettings gs;
+  gs.dimensions = 3;
+  gs.support = 0.11;
+  ParticleStore ps;
+  ps.append(1200);
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    for (int a = 0; a < 3; ++a) ps.x(a)[i] = u(rng);
+    ps.ids()[i] = i;
+  }
+  InteractionMask mask(1);
+  NeighborGrid warm(gs);
+  std::vector<int32_t> perm;
+  // Rounds: as placed; half the particles pulled into a corner (their lists grow several-fold); 600 more
+  // particles there; everything spread out again.
+  for (int round = 0; round < 4; ++round) {
+    const int32_t n = ps.size();
+    if (round == 1)
+      for (int32_t i = 0; i < n; i += 2)
+        for (int a = 0; a < 3; ++a) ps.x(a)[i] *= 0.3;
+    if (round == 2) {
+      const int32_t first = ps.append(600);
+      for (int32_t i = first; i < ps.size(); ++i) {
+        for (int a = 0; a < 3; ++a) ps.x(a)[i] = 0.3 * u(rng);
+        ps.ids()[i] = i;
+      }
+    }
+    if (round == 3)
+      for (int32_t i = 0; i < ps.size(); ++i)
+        for (int a = 0; a < 3; ++a) ps.x(a)[i] = 3.0 * u(rng);
+    const int32_t m = ps.size();
+    const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    warm.sort(xs, m, perm);
+    ps.permute(perm);
+    const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    warm.build(sorted, ps.sets(), mask, m);
+    NeighborGrid fresh(gs);
+    fresh.sort(sorted, m, perm);
+    fresh.build(sorted, ps.sets(), mask, m);
+    EXPECT_EQ(warm.offsets(), fresh.offsets()) << "round " << round;
+    EXPECT_EQ(warm.neighbors(), fresh.neighbors()) << "round " << round;
+    std::set<std::pair<int64_t, int64_t>> listed;
+    for (int32_t i = 0; i < m; ++i)
+      for (int32_t k = warm.offsets()[size_t(i)]; k < warm.offsets()[size_t(i) + 1]; ++k)
+        listed.emplace(ps.ids()[i], ps.ids()[warm.neighbors()[size_t(k)]]);
+    EXPECT_EQ(listed, brute_force(ps, gs, mask)) << "round " << round;
+  }
+}

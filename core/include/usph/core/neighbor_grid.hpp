@@ -102,7 +102,25 @@ class NeighborGrid {
   bool use_table_ = false;
   std::vector<int32_t> offsets_, neighbors_;
   std::vector<int32_t> counts_;
-  std::vector<std::vector<int32_t>> block_buffers_;  // per block of cells, reused every step
+  // Where a block of cells lists its neighbors: a reserved region of neighbors_, then (past its capacity) a buffer
+  // of its own. A sink with no region and no buffer only counts.
+  struct ListSink {
+    int32_t* region = nullptr;
+    int64_t capacity = 0;
+    std::vector<int32_t>* spill = nullptr;
+    int64_t size = 0;
+    bool overflowed = false;
+    void append(const int32_t* p, int32_t k) {
+      if (!overflowed && size + k <= capacity) {
+        std::copy(p, p + k, region + size);
+      } else if (spill) {
+        if (!overflowed) spill->assign(region, region + size), overflowed = true;
+        spill->insert(spill->end(), p, p + k);
+      }
+      size += k;
+    }
+  };
+  std::vector<std::vector<int32_t>> block_buffers_;  // per block of cells, used only past its region
   std::vector<std::vector<int32_t>> wide_buffers_;   // per cell, for build_wide
 };
 
