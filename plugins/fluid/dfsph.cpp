@@ -279,7 +279,9 @@ USPH_FLUID_CLONES void dfsph_density_source(const usph_pass_context& c) {
     const size_t u = size_t(i);
     using G = std::decay_t<decltype(g)>;
     s.source[u] = c.density[i] / s.rest[u] + s.dt * density_rate<G>(c, i);
-    s.force_compression[u] = std::max(compression_rate<G>(c, c.acceleration, i), 0.0);
+    // Compression only; a non-finite acceleration is left to the host's check of the step.
+    const double pushed = compression_rate<G>(c, c.acceleration, i);
+    s.force_compression[u] = pushed > 0.0 && std::isfinite(pushed) ? pushed : 0.0;
     // Warm start: half the last step's value (stored times dt^2), capped as SPlisHSPlasH does.
     const double stored = stored_kappa(c, Dfsph::density, i);
     if (s.two_sided)
@@ -463,7 +465,8 @@ usph_status dfsph_density_solve(const usph_pass_context& c) {
   s.mode = Dfsph::density;
   s.dt = c.dt;
   if (const usph_status st = run(c, pass_density_source); st != USPH_OK) return st;
-  s.max_force_compression = *std::max_element(s.force_compression.begin(), s.force_compression.end());
+  s.max_force_compression = 0.0;
+  for (double v : s.force_compression) s.max_force_compression = std::max(s.max_force_compression, v);
   s.target = s.two_sided ? mean_of(c, s.source) : 1.0;
   const double tolerance = usph::sdk::get(c, density_tolerance, 0);
   const SolveResult r = iterate(c, pass_density_update, tolerance, 2);
