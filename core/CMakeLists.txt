@@ -2,6 +2,7 @@ add_library(usph_core STATIC
   src/particle_store.cpp
   src/timeline.cpp
   src/neighbor_grid.cpp
+  src/neighbor_list_regions.cpp
   src/host_api.cpp
   src/simulation_build.cpp
   src/simulation_blend.cpp

@@ -1,0 +1,98 @@
+// Where NeighborGrid::build writes its lists: each fixed block of cells (a contiguous particle range) lists
+// straight into its own region of neighbors_, reserved from what its particles held at the last build plus an
+// eighth, and the regions are then closed up in block order. So the lists are held once, not once in per-block
+// buffers and again in the CSR array. A block that outgrows its region goes on in a buffer of its own, and that
+// build copies every block through buffers.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "usph/core/neighbor_grid.hpp"
+
+namespace usph::core {
+
+std::pair<int32_t, int32_t> NeighborGrid::block_particles(size_t b, size_t block) const {
+  const size_t cells = cell_keys_.size();
+  return {cell_start_[b * block], cell_start_[std::min(cells, (b + 1) * block)]};
+}
+
+// A block's estimate: the entries its particle range held at the last build (particles keep their place in the
+// sorted order, nearly), beyond the last build's count at its mean per particle; without a last build, what the
+// sinks counted.
+std::vector<int64_t> NeighborGrid::reserve_regions(std::vector<ListSink>& sinks, size_t block) {
+  const size_t blocks = sinks.size();
+  if (block_buffers_.size() < blocks) block_buffers_.resize(blocks);
+  std::vector<int64_t> estimate(blocks, 0);
+  const int32_t last_n = int32_t(offsets_.size()) - 1;
+  if (last_n > 0) {
+    const double mean = double(offsets_[size_t(last_n)]) / double(last_n);
+    auto before = [&](int32_t p) {
+      return p <= last_n ? double(offsets_[size_t(p)]) : offsets_[size_t(last_n)] + mean * (p - last_n);
+    };
+    for (size_t b = 0; b < blocks; ++b) {
+      const auto [p0, p1] = block_particles(b, block);
+      estimate[b] = int64_t(std::ceil(before(p1) - before(p0)));
+    }
+  } else {
+    for (size_t b = 0; b < blocks; ++b) estimate[b] = sinks[b].size;
+  }
+  std::vector<int64_t> region(blocks + 1, 0);
+  int64_t reserved = 0;
+  for (size_t b = 0; b < blocks; ++b) {
+    region[b] = reserved;
+    reserved += estimate[b] + estimate[b] / 8 + 64;
+  }
+  region[blocks] = reserved;
+  if (reserved > std::numeric_limits<int32_t>::max())
+    throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
+  neighbors_.resize(size_t(reserved));
+  for (size_t b = 0; b < blocks; ++b) {
+    block_buffers_[b].clear();
+    sinks[b] = ListSink{neighbors_.data() + region[b], region[b + 1] - region[b], &block_buffers_[b]};
+  }
+  return region;
+}
+
+void NeighborGrid::close_up(const std::vector<ListSink>& sinks, const std::vector<int64_t>& region, size_t block,
+                            int32_t n) {
+  const size_t blocks = sinks.size();
+  offsets_.resize(size_t(n) + 1);
+  offsets_[0] = 0;
+  for (int32_t i = 0; i < n; ++i) {
+    const int64_t next = int64_t(offsets_[size_t(i)]) + counts_[size_t(i) + 1];
+    if (next > std::numeric_limits<int32_t>::max())
+      throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
+    offsets_[size_t(i) + 1] = int32_t(next);
+  }
+  const bool overflow = std::any_of(sinks.begin(), sinks.end(), [](const ListSink& k) { return k.overflowed; });
+  const size_t total = size_t(offsets_[size_t(n)]);
+  if (!overflow) {
+    // Closing up in block order is safe: a block's lists only move down, onto space the blocks before it left.
+    for (size_t b = 0; b < blocks; ++b) {
+      const int32_t* from = neighbors_.data() + region[b];
+      int32_t* to = neighbors_.data() + offsets_[size_t(block_particles(b, block).first)];
+      if (from != to && sinks[b].size > 0) std::memmove(to, from, size_t(sinks[b].size) * sizeof(int32_t));
+    }
+    neighbors_.resize(total);
+    return;
+  }
+  // Rare: a block outgrew its region. Every block's lists go through its buffer, then into place.
+  for (size_t b = 0; b < blocks; ++b)
+    if (!sinks[b].overflowed)
+      block_buffers_[b].assign(neighbors_.data() + region[b], neighbors_.data() + region[b] + sinks[b].size);
+  neighbors_.resize(total);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t b = r.begin(); b < r.end(); ++b) {
+      const int32_t first = block_particles(b, block).first;
+      std::copy(block_buffers_[b].begin(), block_buffers_[b].end(), neighbors_.begin() + offsets_[size_t(first)]);
+      std::vector<int32_t>().swap(block_buffers_[b]);
+    }
+  });
+}
+
+}  // namespace usph::core
