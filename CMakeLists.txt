@@ -42,7 +42,7 @@ if(USPH_FUZZ)
   # Coverage for libFuzzer and the sanitizers in everything the harnesses call.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-  # At -O1 (CI's sanitizer flags) clang does not vectorize, and each `omp simd` pair loop would warn so.
+  # At -O0 or -O1 (CI builds these at -O0) clang does not vectorize, and each `omp simd` pair loop would warn so.
   add_compile_options(-Wno-pass-failed)
 endif()
 

@@ -1,8 +1,9 @@
 # Validation against experiment and analytic solutions. The coarse cases run in the default suite (label
-# validation); the fine ones run with `ctest -L validation_fine` (they set USPH_FINE).
+# validation) with one worker thread each (thread_limit.cpp), as ctest runs them side by side; the fine ones run with
+# `ctest -L validation_fine` (they set USPH_FINE) on every core.
 foreach(t hydrostatic fluid_at_rest taylor_green dambreak timeline_scenes fluid_parameters dfsph heat elastic candle rigid sand ducky cloth emitter control)
-  add_executable(test_${t} test_${t}.cpp)
-  target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host)
+  add_executable(test_${t} test_${t}.cpp thread_limit.cpp)
+  target_link_libraries(test_${t} PRIVATE GTest::gtest_main usph_host TBB::tbb)
   target_compile_definitions(test_${t} PRIVATE USPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USPH_REFDATA_DIR="${USPH_REFDATA_DIR}" USPH_PLUGIN_DIR="${USPH_PLUGIN_OUTPUT_DIR}")
   add_dependencies(test_${t} fluid gravity heat elastic rigid sand cloth control)
@@ -33,7 +34,7 @@ add_test(NAME validation_control COMMAND test_control)
 set_tests_properties(validation_hydrostatic_coarse validation_fluid_at_rest validation_taylor_green validation_dambreak_coarse validation_timeline_coarse
   validation_fluid_parameters validation_dfsph_coarse validation_heat validation_elastic_coarse validation_candle_coarse
   validation_rigid_coarse validation_sand_coarse validation_cloth validation_emitter validation_control PROPERTIES
-  LABELS validation TIMEOUT 600)
+  LABELS validation TIMEOUT 600 ENVIRONMENT USPH_TEST_THREADS=1)
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_fluid_at_rest_fine COMMAND test_fluid_at_rest --gtest_filter=*Fine.*)
 add_test(NAME validation_taylor_green_fine COMMAND test_taylor_green --gtest_filter=TaylorGreenFine.*)
