@@ -34,6 +34,7 @@ void Dfsph::resize(size_t n) {
   error.resize(n);
   deficient.resize(n);
   force_compression.resize(n);
+  density_impulse.resize(3 * n);
 }
 
 namespace {
@@ -45,6 +46,7 @@ constexpr uint32_t pass_apply_divergence = usph::sdk::pass_index(passes, "dfsph_
 constexpr uint32_t pass_density_source = usph::sdk::pass_index(passes, "dfsph_density_source");
 constexpr uint32_t pass_density_update = usph::sdk::pass_index(passes, "dfsph_density_update");
 constexpr uint32_t pass_apply_density = usph::sdk::pass_index(passes, "dfsph_apply_density");
+constexpr uint32_t pass_reaction = usph::sdk::pass_index(passes, "dfsph_reaction");
 
 bool active(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c, i) > 0.0 && !is_boundary(c, i); }
 
@@ -197,7 +199,10 @@ void clear_range(const usph_pass_context& c) {
     s.force_compression[u] = 0.0;
     const bool takes_part = active(c, i);
     s.rest[u] = takes_part ? usph::sdk::get(c, rest_density, i) : 0.0;
-    s.partner[u] = is_boundary(c, i) ? std::numeric_limits<double>::infinity() : usph::sdk::weight(c, i);
+    // A static boundary or a solid faces i with i's whole weight w_i.
+    const bool wall = is_boundary(c, i) || usph::sdk::weight(c, i) == 0.0;
+    s.partner[u] = wall ? std::numeric_limits<double>::infinity() : usph::sdk::weight(c, i);
+    s.density_impulse[3 * u] = s.density_impulse[3 * u + 1] = s.density_impulse[3 * u + 2] = 0.0;
   }
 }
 
@@ -352,6 +357,109 @@ void dfsph_apply_density(const usph_pass_context& c) {
   }
 }
 
+// ---- solids: the reaction of the solves' boundary terms ----------------------------------------------------------
+//
+// A solid neighbor b pushes fluid particle i by a_i = -w_i kappa_i V_b grad_i W_ib (accel_impl, kappa_b = 0), so b
+// takes F_b = sum_i m_i w_i kappa_i V_b grad_i W_ib, gathered on b's side from the same float-rounded gradient the
+// factor pass stored in i's row (the same operations on x_b - x_i = -(x_i - x_b), so the same bits): the impulses
+// cancel to round-off. The divergence-free solve's impulse joins b's pending reaction at once (its velocity change
+// to the fluid survives a retried step: the host saves velocities after the state stage); the constant-density
+// solve's waits for the step to be accepted (end stage). The forces stage hands the pending impulse J on as the
+// force J / dt_prev, and the end stage keeps what the step did not deliver, J (1 - dt / dt_prev): the fluid's solves
+// run after the forces the solids integrate (the constant-density solve after their update), so a solid feels the
+// pressure one step late, as in SPlisHSPlasH's coupling to its rigid bodies, and total momentum is exact.
+
+namespace {
+
+// The share beta of the pending reaction a solid receives per step.
+constexpr double kReactionShare = 0.2;
+
+template <class G, uint32_t Type>
+[[gnu::always_inline]] inline void reaction_impl(const usph_pass_context& c, const G& geometry) {
+  constexpr int D = G::dims;
+  Instance& in = instance(c);
+  Dfsph& s = in.solver;
+  const auto k = usph::sdk::kernel_of(c);
+  const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
+  const Packed* p = in.packed.data();
+  const usph::sdk::PackedPositions<Packed> positions{p};
+  const double* kappa = s.kappa.data();
+  usph::sdk::NeighborBlock<kBlock> nb;
+  alignas(64) double push[kBlock];  // m_j w_j kappa_j: 0 unless j is a fluid particle under pressure
+  double* pending[3] = {usph::sdk::data(c, reaction, 0), usph::sdk::data(c, reaction, 1),
+                        usph::sdk::data(c, reaction, 2)};
+  for (int32_t b = c.begin; b < c.end; ++b) {
+    const double vb = -s.role[size_t(b)];
+    if (!is_solid(c, b) || !(vb > 0.0)) continue;
+    double fx = 0, fy = 0, fz = 0;
+    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE {
+      // kappa_j = 0 off the fluid, where mass may be undefined (a static boundary's).
+      push[q] = kappa[j] != 0.0 ? c.mass[j] * usph::sdk::weight(c, j) * kappa[j] : 0.0;
+    };
+    auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& blk, int count) USPH_ALWAYS_INLINE {
+      double sx = fx, sy = fy, sz = fz;
+#pragma omp simd reduction(+ : sx, sy, sz)
+      for (int q = 0; q < count; ++q) {
+        // As factor_impl evaluates it in i's row, with x_b - x_i in place of x_i - x_b.
+        const bool in_support = blk.r2[q] < h2;
+        const bool inside = in_support && blk.r2[q] > 0.0;
+        const double r = std::sqrt(in_support ? blk.r2[q] : quarter_h2);
+        const double dw = k.template derivative_over_r_in_support<Type>(r * k.inv_support, 1.0 / r);
+        const double v = inside ? vb * dw : 0.0;
+        // grad_i W_ib = -(the gradient at b)
+        sx -= push[q] * double(float(v * blk.dx[q]));
+        sy -= push[q] * double(float(v * blk.dy[q]));
+        if constexpr (D == 3) sz -= push[q] * double(float(v * blk.dz[q]));
+      }
+      fx = sx, fy = sy, fz = sz;
+    };
+    usph::sdk::for_each_neighbor_block(geometry, c, b, positions, nb, gather, compute);
+    const double f[3] = {fx, fy, fz};
+    for (int a = 0; a < D; ++a) {
+      if (s.mode == Dfsph::divergence)
+        pending[a][b] += s.dt * f[a];
+      else
+        s.density_impulse[3 * size_t(b) + size_t(a)] = s.dt * f[a];
+    }
+  }
+}
+
+template <uint32_t Type>
+[[gnu::always_inline]] inline void reaction_for_kernel(const usph_pass_context& c) {
+  usph::sdk::with_geometry(
+      c, [&](const auto& g) USPH_ALWAYS_INLINE { reaction_impl<std::decay_t<decltype(g)>, Type>(c, g); });
+}
+
+}  // namespace
+
+void dfsph_reaction(const usph_pass_context& c) {
+  c.kernel == USPH_KERNEL_WENDLAND_C2 ? reaction_for_kernel<USPH_KERNEL_WENDLAND_C2>(c)
+                                      : reaction_for_kernel<USPH_KERNEL_CUBIC_SPLINE>(c);
+}
+
+// Forces stage: a share of the pending impulse as a force over the step, beta J / dt_prev (the step is not chosen
+// yet).
+void dfsph_deliver_reaction(const usph_pass_context& c) {
+  const double dt = instance(c).solver.delivery_dt;
+  if (!(dt > 0.0)) return;
+  for (uint32_t a = 0; a < c.dimensions; ++a) {
+    const double* pending = usph::sdk::data(c, reaction, a);
+    for (int32_t i = c.begin; i < c.end; ++i)
+      if (pending[i] != 0.0 && is_solid(c, i)) c.acceleration[a][i] += kReactionShare * pending[i] / (c.mass[i] * dt);
+  }
+}
+
+// End stage of an accepted step: J <- J - beta (J / dt_prev) dt + the constant-density solve's impulse.
+void dfsph_commit_reaction(const usph_pass_context& c) {
+  const Dfsph& s = instance(c).solver;
+  const double kept = s.delivery_dt > 0.0 ? 1.0 - kReactionShare * c.dt / s.delivery_dt : 1.0;
+  for (uint32_t a = 0; a < c.dimensions; ++a) {
+    double* pending = usph::sdk::data(c, reaction, a);
+    for (int32_t i = c.begin; i < c.end; ++i)
+      if (is_solid(c, i)) pending[i] = pending[i] * kept + s.density_impulse[3 * size_t(i) + a];
+  }
+}
+
 // ---- the solves (serial hooks running the passes) -----------------------------------------------------------------
 
 namespace {
@@ -457,7 +565,8 @@ usph_status dfsph_divergence_solve(const usph_pass_context& c) {
   scaled.error *= s.dt;
   if (const usph_status st = judge(c, scaled, tolerance * s.dt, "divergence-free", s.warned_divergence); st != USPH_OK)
     return st;
-  return apply(c, pass_apply_divergence);
+  if (const usph_status st = apply(c, pass_apply_divergence); st != USPH_OK) return st;
+  return s.solids ? run(c, pass_reaction) : USPH_OK;
 }
 
 usph_status dfsph_density_solve(const usph_pass_context& c) {
@@ -474,7 +583,8 @@ usph_status dfsph_density_solve(const usph_pass_context& c) {
   s.density_iterations += r.iterations;
   s.max_density_iterations = std::max(s.max_density_iterations, r.iterations);
   if (const usph_status st = judge(c, r, tolerance, "constant-density", s.warned_density); st != USPH_OK) return st;
-  return apply(c, pass_apply_density);
+  if (const usph_status st = apply(c, pass_apply_density); st != USPH_OK) return st;
+  return s.solids ? run(c, pass_reaction) : USPH_OK;
 }
 
 }  // namespace usph_fluid

@@ -65,11 +65,20 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
         }
         in.solver.entries = size_t(c.neighbor_offsets[c.particle_count]);
         in.solver.pair_gradient.resize(in.solver.entries * c.dimensions);
+        in.solver.solids = false;
+        for (int32_t i = 0; i < c.particle_count && !in.solver.solids; ++i) in.solver.solids = is_solid(c, i);
       }
       in.solver.two_sided = usph::sdk::get(c, free_surface, 0) == 0.0;
       return USPH_OK;
-    case USPH_STAGE_STATE: return in.dfsph ? dfsph_divergence_solve(c) : USPH_OK;
+    case USPH_STAGE_STATE:
+      if (!in.dfsph) return USPH_OK;
+      in.solver.delivery_dt = c.dt;  // the previous step's, until the host chooses this one
+      return dfsph_divergence_solve(c);
     case USPH_STAGE_FORCES: {
+      if (in.dfsph && in.solver.solids)
+        if (const usph_status st = c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "dfsph_deliver_reaction"));
+            st != USPH_OK)
+          return st;
       // Walls (boundary sets) have lists (boundary_lists below) and take their pressure from the fluid beside them;
       // DFSPH mirrors its pressure at walls inside its solves (dfsph.cpp).
       bool walls = false;
@@ -78,6 +87,9 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       return c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "wall_pressure"));
     }
     case USPH_STAGE_INTEGRATE: return in.dfsph ? dfsph_density_solve(c) : USPH_OK;
+    case USPH_STAGE_END:
+      if (!in.dfsph || !in.solver.solids) return USPH_OK;
+      return c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "dfsph_commit_reaction"));
   }
   return USPH_OK;
 }
@@ -137,18 +149,19 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.3.1",
+      "fluid", "1.4.0",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "
       "al. 1997 laminar viscosity, optional XSPH (Monaghan 1989); boundary particles after Akinci et al. 2012, "
       "static walls at their own pressure (Adami, Hu & Adams 2012, eq. 27). "
-      "Fluid pair terms carry the pair weight min(w_i, w_j), boundary terms w_i. "
+      "Fluid pair terms carry the pair weight min(w_i, w_j), boundary terms w_i; a solid particle (no fluid weight) "
+      "is a moving boundary that takes the opposite force (under DFSPH a step late, README 'Solids under DFSPH'). "
       "Fails when c is too low for the flow (density error (v/c)^2 grows), and at very low viscosity without XSPH "
       "(particle noise).",
       properties, channels, passes);
   d.hook_stages = (1u << USPH_STAGE_SETUP) | (1u << USPH_STAGE_BEGIN) | (1u << USPH_STAGE_STATE) |
-                  (1u << USPH_STAGE_FORCES) | (1u << USPH_STAGE_INTEGRATE);
+                  (1u << USPH_STAGE_FORCES) | (1u << USPH_STAGE_INTEGRATE) | (1u << USPH_STAGE_END);
   d.stage_hook = &usph::sdk::hook<&on_stage>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   d.boundary_lists = 1;

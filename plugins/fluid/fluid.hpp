@@ -89,11 +89,17 @@ inline constexpr usph_channel_desc channels[] = {
                        "DFSPH warm start: the last step's kappa of the constant-density solve times dt^2 (component "
                        "0) and of the divergence-free solve times dt (component 1)",
                        "m^2", USPH_CHANNEL_REAL, 2, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT),
+    usph::sdk::channel("fluid_reaction",
+                       "DFSPH, on a solid particle (no fluid weight, not a static boundary): the pressure impulse "
+                       "its solves gave the fluid beside it, with the opposite sign, that the particle has not yet "
+                       "received as a force",
+                       "kg m/s", USPH_CHANNEL_REAL, 3, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT),
 };
 
 inline constexpr auto volume = usph::sdk::channel_handle<usph_real>(channels, "fluid_volume");
 inline constexpr auto xsph_dv = usph::sdk::channel_handle<usph_real>(channels, "fluid_xsph_dv");
 inline constexpr auto kappa = usph::sdk::channel_handle<usph_real>(channels, "fluid_kappa");
+inline constexpr auto reaction = usph::sdk::channel_handle<usph_real>(channels, "fluid_reaction");
 
 // Neighbors per block of the blocked pair loops (wcsph.cpp, dfsph.cpp's factor pass).
 inline constexpr int kBlock = 64;
@@ -125,12 +131,15 @@ struct Dfsph {
   std::vector<double> accel;      // pressure acceleration from kappa, 3 per particle (x, y, z); 0 likewise
   std::vector<double> rest;       // rho0_i on the particles that take part, 0 elsewhere (a boundary's may be NaN)
   std::vector<double> partner;    // what min(w_i, .) turns into the pair weight: w_j, or +inf for a boundary
-  std::vector<double> role;       // set in the begin stage: +V_j (carries the fluid), -V_j (boundary), 0 (neither)
+  std::vector<double> role;       // set in the begin stage: +V_j (carries the fluid), -V_j (static boundary, solid)
   std::vector<double> error;      // per particle: the residual |min(s - A kappa, 0)| of the last iteration
   std::vector<uint8_t> deficient; // too few neighbors for the divergence solve (SPlisHSPlasH: 20 in 3D, 7 in 2D)
   // max(sum_j V_j (a_i - a_j) . grad W_ij, 0) for the non-pressure accelerations a: the compression they cause in a
   // step is this times dt^2 (1/s^2); a uniform acceleration (gravity) compresses only against walls
   std::vector<double> force_compression;
+  // The constant-density solve's pressure impulse on each solid particle, 3 per particle: added to its pending
+  // reaction (the fluid_reaction channel) once the step is accepted.
+  std::vector<double> density_impulse;
   // Per list entry n (i's neighbor j): V_j grad W_ij at the begin stage's positions, without weights, 0 where j
   // takes no part (beyond the support, coincident, a neighbor without the fluid); component a at a * entries + n.
   // The factor pass in the density stage fills it; each solve iteration's pair loops then stream it (unit stride,
@@ -145,6 +154,8 @@ struct Dfsph {
   bool two_sided = false;         // free_surface: false; rarefaction is corrected too (kappa of either sign)
   double target = 1.0;            // what the source is driven to: rho0 (1) or 0, or with two_sided its mean
   double max_force_compression = -1.0;  // its largest value in the last density solve; < 0 before the first
+  double delivery_dt = 0.0;  // the step the forces stage divides the pending reactions by (the previous one)
+  bool solids = false;       // this step has solid particles (set in the begin stage): the reaction passes run
   int64_t density_solves = 0, divergence_solves = 0, density_iterations = 0, divergence_iterations = 0;
   int max_density_iterations = 0, max_divergence_iterations = 0;
   bool warned_density = false, warned_divergence = false;
@@ -164,6 +175,8 @@ struct Instance {
 
 inline Instance& instance(const usph_pass_context& c) { return *static_cast<Instance*>(c.instance); }
 inline bool is_boundary(const usph_pass_context& c, int32_t i) { return c.set_is_boundary[c.set_index[i]] != 0; }
+// A moving particle that carries no fluid (a rigid, elastic, cloth or sand particle): a moving boundary to the fluid.
+inline bool is_solid(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c, i) == 0.0 && !is_boundary(c, i); }
 inline double sound_speed(const usph_pass_context& c, int32_t i) {
   const double given = usph::sdk::get(c, speed_of_sound, i);
   return std::isnan(given) ? instance(c).derived_c : given;
@@ -201,6 +214,9 @@ void dfsph_divergence_update(const usph_pass_context& c);
 void dfsph_density_update(const usph_pass_context& c);
 void dfsph_apply_divergence(const usph_pass_context& c);
 void dfsph_apply_density(const usph_pass_context& c);
+void dfsph_reaction(const usph_pass_context& c);
+void dfsph_deliver_reaction(const usph_pass_context& c);
+void dfsph_commit_reaction(const usph_pass_context& c);
 usph_status dfsph_divergence_solve(const usph_pass_context& c);
 usph_status dfsph_density_solve(const usph_pass_context& c);
 
@@ -227,6 +243,11 @@ inline constexpr usph_pass_desc passes[] = {
                               &usph::sdk::kernel<&dfsph_density_update>),
     usph::sdk::on_demand_pass("dfsph_apply_density", USPH_PASS_PARTICLE, USPH_STAGE_INTEGRATE,
                               &usph::sdk::kernel<&dfsph_apply_density>),
+    usph::sdk::on_demand_pass("dfsph_reaction", USPH_PASS_PAIR, USPH_STAGE_STATE, &usph::sdk::kernel<&dfsph_reaction>),
+    usph::sdk::on_demand_pass("dfsph_deliver_reaction", USPH_PASS_PARTICLE, USPH_STAGE_FORCES,
+                              &usph::sdk::kernel<&dfsph_deliver_reaction>),
+    usph::sdk::on_demand_pass("dfsph_commit_reaction", USPH_PASS_PARTICLE, USPH_STAGE_END,
+                              &usph::sdk::kernel<&dfsph_commit_reaction>),
 };
 
 }  // namespace usph_fluid

@@ -20,10 +20,11 @@ void pack(const usph_pass_context& c) {
   const bool z = c.dimensions == 3;
   for (int32_t i = c.begin; i < c.end; ++i)
     in.packed[size_t(i)] = Packed{c.position[0][i], c.position[1][i], z ? c.position[2][i] : 0.0, v[i]};
-  // DFSPH's factor pass reads whether each neighbor takes part, and how, from one array.
+  // DFSPH's factor pass reads whether each neighbor takes part, and how, from one array: a solid is a boundary
+  // moving with its own velocity, as in WCSPH.
   if (in.dfsph)
     for (int32_t i = c.begin; i < c.end; ++i)
-      in.solver.role[size_t(i)] = is_boundary(c, i) ? -v[i] : usph::sdk::weight(c, i) > 0.0 ? v[i] : 0.0;
+      in.solver.role[size_t(i)] = is_boundary(c, i) || usph::sdk::weight(c, i) == 0.0 ? -v[i] : v[i];
 }
 
 // ---- density: rho_i = rho0_i sum_j V_j W_ij (number density; boundary volumes after Akinci) ----------------------

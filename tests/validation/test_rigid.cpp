@@ -132,24 +132,55 @@ TEST(RigidFriction, BlockSlidesAboveTheFrictionAngleAtTheCoulombAcceleration) {
 // The one solid-fluid coupling conserves momentum: a rigid body moving through water at rest in a periodic box
 // (no walls, no gravity): total momentum of water and body constant to 1e-9 relative over 1,000 steps, while the
 // body hands a real share of it to the water.
-TEST(RigidFluidCoupling, TotalMomentumIsConstantOverAThousandSteps) {
-  auto run = validation::load(scenes + "rigid_fluid_momentum.yaml", 0.01);
+namespace {
+
+// DFSPH's reaction on solids that the solids have not yet received (fluid README, "Solids"): part of the total.
+Eigen::Vector3d pending_reaction(const usph::core::Simulation& sim) {
+  const auto& ps = sim.particles();
+  const auto id = ps.find("fluid_reaction");
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  if (!id) return sum;
+  for (int a = 0; a < 3; ++a) {
+    const double* J = ps.channel(*id).reals(uint32_t(a));
+    for (int32_t i = 0; i < ps.size(); ++i) sum(a) += J[i];
+  }
+  return sum;
+}
+
+void momentum_is_constant(const std::string& scene, const char* solver) {
+  auto run = validation::load(scenes + scene, 0.01);
   auto& sim = *run->sim;
   sim.setup();
   const int body = validation::set_index(sim, "body");
   const Eigen::Vector3d p0 = validation::set_motion(sim, -1).momentum, b0 = validation::set_motion(sim, body).momentum;
-  double worst = 0.0;
+  double worst = 0.0, largest_pending = 0.0;
   while (sim.steps() < 1000) {
     sim.advance_to(sim.time() + 0.001);
-    worst = std::max(worst, (validation::set_motion(sim, -1).momentum - p0).norm() / p0.norm());
+    const Eigen::Vector3d pending = pending_reaction(sim);
+    largest_pending = std::max(largest_pending, pending.norm());
+    worst = std::max(worst, (validation::set_motion(sim, -1).momentum + pending - p0).norm() / p0.norm());
   }
   const Eigen::Vector3d b1 = validation::set_motion(sim, body).momentum;
-  std::printf("rigid body in water (periodic box): %lld steps to %.3f s, total momentum (%.6g, %.6g) kg m/s per m, "
-              "largest relative change %.2e; the body's momentum (%.4g, %.4g) -> (%.4g, %.4g)\n",
-              static_cast<long long>(sim.steps()), sim.time(), p0(0), p0(1), worst, b0(0), b0(1), b1(0), b1(1));
+  std::printf("rigid body in water (periodic box, %s): %lld steps to %.3f s, total momentum (%.6g, %.6g) kg m/s per "
+              "m, largest relative change %.2e (largest reaction pending %.2e); the body's momentum (%.4g, %.4g) -> "
+              "(%.4g, %.4g)\n",
+              solver, static_cast<long long>(sim.steps()), sim.time(), p0(0), p0(1), worst, largest_pending, b0(0),
+              b0(1), b1(0), b1(1));
   EXPECT_GE(sim.steps(), 1000);
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(b1.norm(), 0.9 * b0.norm()) << "the body gave the water no momentum: no coupling";
+}
+
+}  // namespace
+
+TEST(RigidFluidCoupling, TotalMomentumIsConstantOverAThousandSteps) {
+  momentum_is_constant("rigid_fluid_momentum.yaml", "wcsph");
+}
+
+// The same with DFSPH, whose solves push the body through the reaction of their boundary terms. The total counts
+// the reaction the body has yet to receive (the constant-density solve's reaches it a step late).
+TEST(RigidFluidCoupling, DfsphTotalMomentumIsConstantOverAThousandSteps) {
+  momentum_is_constant("rigid_fluid_momentum_dfsph.yaml", "dfsph");
 }
 
 namespace {
@@ -179,8 +210,9 @@ double lean(const usph::core::Simulation& sim, int box, double d) {
   return hi - lo - (0.2 - d);
 }
 
-void floats_at_the_archimedes_draft(double density, double spacing) {
-  auto run = validation::load(scenes + "floating_box_" + std::to_string(int(density)) + ".yaml", spacing);
+void floats_at_the_archimedes_draft(double density, double spacing, const std::string& solver = "") {
+  const std::string suffix = solver.empty() ? "" : "_" + solver;
+  auto run = validation::load(scenes + "floating_box_" + std::to_string(int(density)) + suffix + ".yaml", spacing);
   auto& sim = *run->sim;
   sim.setup();
   const int box = validation::set_index(sim, "box");
@@ -194,8 +226,9 @@ void floats_at_the_archimedes_draft(double density, double spacing) {
     sum += D, lo = std::min(lo, D), hi = std::max(hi, D);
   }
   const double mean = sum / n, tilt = lean(sim, box, spacing);
-  std::printf("floating plank %.0f kg/m^3: d = %g m, %lld steps, draft over the last second %.4f m (range %.4f-%.4f), "
-              "Archimedes %.4f m, error %+.4f m (%.2f d); lean at the end %.4f m\n", density, spacing,
+  std::printf("floating plank %.0f kg/m^3 (%s): d = %g m, %lld steps, draft over the last second %.4f m (range %.4f-%.4f), "
+              "Archimedes %.4f m, error %+.4f m (%.2f d); lean at the end %.4f m\n", density,
+              solver.empty() ? "wcsph" : solver.c_str(), spacing,
               static_cast<long long>(sim.steps()), mean, lo, hi, expected, mean - expected, (mean - expected) / spacing,
               tilt);
   EXPECT_NEAR(mean, expected, spacing);
@@ -225,6 +258,12 @@ void neutral_box_stays(double spacing) {
 // Coarse: 10 particles across the plank's height; fine: 20. The default suite floats the half-density plank; the
 // other two at the coarse spacing (50 s of CI between them) run with the fine ones.
 TEST(RigidFloating, HalfDensityBoxFloatsAtTheArchimedesDraft) { floats_at_the_archimedes_draft(500, 0.02); }
+// With DFSPH the water pushes the plank through the reaction of its solves' boundary terms. Fine only: the rigid
+// body's contact bound holds DFSPH to WCSPH's step here (16,000 steps, 43 s).
+TEST(RigidFloatingFine, DfsphHalfDensityBoxFloatsAtTheArchimedesDraft) {
+  if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
+  floats_at_the_archimedes_draft(500, 0.02, "dfsph");
+}
 TEST(RigidFloatingFine, BoxOfDensity800FloatsAtTheArchimedesDraft) {
   if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
   floats_at_the_archimedes_draft(800, 0.02);
