@@ -364,10 +364,11 @@ void dfsph_apply_density(const usph_pass_context& c) {
 // factor pass stored in i's row (the same operations on x_b - x_i = -(x_i - x_b), so the same bits): the impulses
 // cancel to round-off. The divergence-free solve's impulse joins b's pending reaction at once (its velocity change
 // to the fluid survives a retried step: the host saves velocities after the state stage); the constant-density
-// solve's waits for the step to be accepted (end stage). The forces stage hands the pending impulse J on as the
-// force J / dt_prev, and the end stage keeps what the step did not deliver, J (1 - dt / dt_prev): the fluid's solves
-// run after the forces the solids integrate (the constant-density solve after their update), so a solid feels the
-// pressure one step late, as in SPlisHSPlasH's coupling to its rigid bodies, and total momentum is exact.
+// solve's waits for the step to be accepted (end stage). The forces stage hands a share of the pending impulse J on
+// as the force beta J / dt_prev, and the end stage keeps what the step did not deliver, J (1 - beta dt / dt_prev):
+// the solids integrate the forces before the constant-density solve runs, so they feel its pressure a step late,
+// spread over about 1 / beta steps (fluid README, "Solids under DFSPH": a full hand-on is unstable with the added
+// mass of a light body), and total momentum, counted with J, is exact.
 
 namespace {
 

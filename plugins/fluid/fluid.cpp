@@ -15,6 +15,9 @@
 namespace usph_fluid {
 namespace {
 
+constexpr uint32_t pass_deliver_reaction = usph::sdk::pass_index(passes, "dfsph_deliver_reaction");
+constexpr uint32_t pass_commit_reaction = usph::sdk::pass_index(passes, "dfsph_commit_reaction");
+
 // The solver is one per scene: blended instances could not average an enum.
 usph_status choose_solver(const usph_pass_context& c) {
   if (!usph::sdk::uniform(c, pressure_solver)) {
@@ -76,9 +79,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       return dfsph_divergence_solve(c);
     case USPH_STAGE_FORCES: {
       if (in.dfsph && in.solver.solids)
-        if (const usph_status st = c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "dfsph_deliver_reaction"));
-            st != USPH_OK)
-          return st;
+        if (const usph_status st = c.host->run_pass(c.host_context, pass_deliver_reaction); st != USPH_OK) return st;
       // Walls (boundary sets) have lists (boundary_lists below) and take their pressure from the fluid beside them;
       // DFSPH mirrors its pressure at walls inside its solves (dfsph.cpp).
       bool walls = false;
@@ -89,7 +90,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
     case USPH_STAGE_INTEGRATE: return in.dfsph ? dfsph_density_solve(c) : USPH_OK;
     case USPH_STAGE_END:
       if (!in.dfsph || !in.solver.solids) return USPH_OK;
-      return c.host->run_pass(c.host_context, usph::sdk::pass_index(passes, "dfsph_commit_reaction"));
+      return c.host->run_pass(c.host_context, pass_commit_reaction);
   }
   return USPH_OK;
 }

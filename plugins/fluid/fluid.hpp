@@ -176,7 +176,9 @@ struct Instance {
 inline Instance& instance(const usph_pass_context& c) { return *static_cast<Instance*>(c.instance); }
 inline bool is_boundary(const usph_pass_context& c, int32_t i) { return c.set_is_boundary[c.set_index[i]] != 0; }
 // A moving particle that carries no fluid (a rigid, elastic, cloth or sand particle): a moving boundary to the fluid.
-inline bool is_solid(const usph_pass_context& c, int32_t i) { return usph::sdk::weight(c, i) == 0.0 && !is_boundary(c, i); }
+inline bool is_solid(const usph_pass_context& c, int32_t i) {
+  return usph::sdk::weight(c, i) == 0.0 && !is_boundary(c, i);
+}
 inline double sound_speed(const usph_pass_context& c, int32_t i) {
   const double given = usph::sdk::get(c, speed_of_sound, i);
   return std::isnan(given) ? instance(c).derived_c : given;

@@ -228,6 +228,21 @@ void update_contact_history(const usph_pass_context& ctx) {
   });
 }
 
+template <bool Rigid>
+bool may_touch(const usph_pass_context& ctx, int32_t i, double reach) {
+  // Above a flat wall its nearest particle is at most sqrt(s^2 + d^2/4) <= s + d/8 away (s >= d/2): that slack lets
+  // the wall's distance s, not the nearest particle's, be what is compared with reach.
+  const double wall_reach = reach + 0.125 * ctx.spacing;
+  bool near = false;
+  usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto&, double r) {
+    if (near || r >= wall_reach) return;
+    near = is_wall(ctx, j) || (r < reach && partner_of<Rigid>(ctx, i, j).w > 0.0);
+  });
+  return near;
+}
+
+template bool may_touch<true>(const usph_pass_context&, int32_t, double);
+template bool may_touch<false>(const usph_pass_context&, int32_t, double);
 template void publish_presence<true>(const usph_pass_context&);
 template void publish_presence<false>(const usph_pass_context&);
 template void contact_forces<true>(const usph_pass_context&);

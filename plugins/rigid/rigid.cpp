@@ -33,12 +33,22 @@ void stage_hook(const usph_pass_context& ctx, uint32_t stage) {
   }
 }
 
-// Contact springs: dt <= courant h / c, h = H/2, for the contact speed c (a contact's angular frequency is c / d).
+// Contact springs: dt <= courant h / c, h = H/2, for the contact speed c (a contact's angular frequency is c / d),
+// on the particles that may touch something within the step. The host's CFL bounds keep a step's travel below
+// courant h (velocity) + courant^2 h / 2 (acceleration), so two particles close by at most twice that: a pair
+// farther apart than d + (2 courant + courant^2) h cannot meet (a body afloat or in flight keeps the others'
+// step). Where that reach is not inside the support, the lists cannot tell, and every particle is bounded.
+template <bool Rigid>
 double max_dt(const usph_pass_context& ctx) {
   const double h = 0.5 * ctx.support;
+  const double reach = ctx.spacing + (2.0 + ctx.courant) * ctx.courant * h;
+  const bool lists_see = reach + 0.125 * ctx.spacing < ctx.support && ctx.neighbor_offsets != nullptr;
   double dt = std::numeric_limits<double>::infinity();
-  for (int32_t i = 0; i < ctx.particle_count; ++i)
-    if (usph::sdk::weight(ctx, i) > 0.0) dt = std::min(dt, ctx.courant * h / usph::sdk::get(ctx, contact_speed, i));
+  for (int32_t i = 0; i < ctx.particle_count; ++i) {
+    if (!(usph::sdk::weight(ctx, i) > 0.0)) continue;
+    const double bound = ctx.courant * h / usph::sdk::get(ctx, contact_speed, i);
+    if (bound < dt && (!lists_see || may_touch<Rigid>(ctx, i, reach))) dt = bound;
+  }
   return dt;
 }
 
@@ -54,18 +64,19 @@ constexpr usph_pass_desc passes[] = {
 
 constexpr usph_behavior_desc make_rigid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "rigid", "1.0.0",
+      "rigid", "1.1.0",
       "Rigid bodies from particles, one per set (Lenaerts & Dutre 2009 Fig. 3c; methods brief sec. 9): F = sum w m a "
       "and tau = sum w (x - c) x m a over the body's particles, v += dt F/M, L += dt tau, omega = R I0^-1 R^T L, "
       "q <- exp(omega dt) q, particles moved to c + R r0 with v + omega x R r0 (blended by weight). Contact with "
       "other bodies, sets carrying contact and static boundaries: spring-dashpot with Coulomb friction and tangential history (Cundall & "
-      "Strack 1979), k = m_eff (contact_speed/d)^2. dt <= courant h / contact_speed. Fluids see the particles as "
+      "Strack 1979), k = m_eff (contact_speed/d)^2. dt <= courant h / contact_speed while a particle may touch "
+      "something within the step. Fluids see the particles as "
       "moving boundaries and push back through them. Failure modes: a body thinner than two particles can be "
       "tunnelled through; bodies lighter than about a tenth of the fluid's density are unstable (explicit coupling).",
       properties, channels, passes);
   d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN | 1u << USPH_STAGE_END;
   d.stage_hook = &usph::sdk::hook<&stage_hook>;
-  d.max_dt = &usph::sdk::max_dt<&max_dt>;
+  d.max_dt = &usph::sdk::max_dt<&max_dt<true>>;
   d.create = &usph::sdk::create_state<Instance>;
   d.destroy = &usph::sdk::destroy_state<Instance>;
   d.save_state = &usph::sdk::save_state<Instance>;
@@ -84,15 +95,16 @@ constexpr usph_pass_desc contact_passes[] = {
 // The rigid behavior's contact alone, for solids without their own (an elastic body is a set that carries it).
 constexpr usph_behavior_desc make_contact() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "contact", "1.0.0",
+      "contact", "1.1.0",
       "Contact through the particles for solids without their own (elastic bodies): a particle of a set that carries "
       "contact touches static boundaries (one smooth wall) and the particles of rigid bodies and of other sets that "
       "carry contact, closer than the spacing d; spring-dashpot with Coulomb friction and tangential history (Cundall & Strack "
-      "1979), k = m_eff (contact_speed/d)^2, the same law as rigid's. dt <= courant h / contact_speed. Particles "
+      "1979), k = m_eff (contact_speed/d)^2, the same law as rigid's. dt <= courant h / contact_speed while a "
+      "particle may touch something within the step. Particles "
       "of one set never touch each other. Failure modes: a set that also carries rigid is pushed twice; bodies "
       "thinner than two particles can be tunnelled through.",
       contact_properties, contact_channels, contact_passes);
-  d.max_dt = &usph::sdk::max_dt<&max_dt>;
+  d.max_dt = &usph::sdk::max_dt<&max_dt<false>>;
   return d;
 }
 

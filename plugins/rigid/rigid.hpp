@@ -138,5 +138,9 @@ template <bool Rigid>
 void contact_forces(const usph_pass_context& ctx);
 template <bool Rigid>
 void update_contact_history(const usph_pass_context& ctx);
+// Whether i has a partner (another body's particle within reach, or a static boundary particle within reach + d/8)
+// that it may touch within the step; reach must be below the support (the lists hold no pair beyond it).
+template <bool Rigid>
+bool may_touch(const usph_pass_context& ctx, int32_t i, double reach);
 
 }  // namespace usph_rigid

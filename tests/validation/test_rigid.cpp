@@ -226,7 +226,8 @@ void floats_at_the_archimedes_draft(double density, double spacing, const std::s
     sum += D, lo = std::min(lo, D), hi = std::max(hi, D);
   }
   const double mean = sum / n, tilt = lean(sim, box, spacing);
-  std::printf("floating plank %.0f kg/m^3 (%s): d = %g m, %lld steps, draft over the last second %.4f m (range %.4f-%.4f), "
+  std::printf("floating plank %.0f kg/m^3 (%s): d = %g m, %lld steps, draft over the last second %.4f m "
+              "(range %.4f-%.4f), "
               "Archimedes %.4f m, error %+.4f m (%.2f d); lean at the end %.4f m\n", density,
               solver.empty() ? "wcsph" : solver.c_str(), spacing,
               static_cast<long long>(sim.steps()), mean, lo, hi, expected, mean - expected, (mean - expected) / spacing,
@@ -258,10 +259,9 @@ void neutral_box_stays(double spacing) {
 // Coarse: 10 particles across the plank's height; fine: 20. The default suite floats the half-density plank; the
 // other two at the coarse spacing (50 s of CI between them) run with the fine ones.
 TEST(RigidFloating, HalfDensityBoxFloatsAtTheArchimedesDraft) { floats_at_the_archimedes_draft(500, 0.02); }
-// With DFSPH the water pushes the plank through the reaction of its solves' boundary terms. Fine only: the rigid
-// body's contact bound holds DFSPH to WCSPH's step here (16,000 steps, 43 s).
-TEST(RigidFloatingFine, DfsphHalfDensityBoxFloatsAtTheArchimedesDraft) {
-  if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
+// With DFSPH the water pushes the plank through the reaction of its solves' boundary terms (1,422 steps against
+// WCSPH's 22,584: the plank touches nothing, so the rigid contact bound stays out of the step).
+TEST(RigidFloating, DfsphHalfDensityBoxFloatsAtTheArchimedesDraft) {
   floats_at_the_archimedes_draft(500, 0.02, "dfsph");
 }
 TEST(RigidFloatingFine, BoxOfDensity800FloatsAtTheArchimedesDraft) {
