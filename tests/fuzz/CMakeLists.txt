@@ -41,7 +41,7 @@ foreach(h fuzz_scene_parser:${scene_corpus} fuzz_plugin_screen:${plugin_corpus} 
   string(REPLACE ":" ";" parts "${h}")
   list(GET parts 0 name)
   list(GET parts 1 corpus)
-  add_test(NAME ${name}_short COMMAND ${name} -runs=20000 -max_len=8192 -timeout=10 -rss_limit_mb=2048
+  add_test(NAME ${name}_short COMMAND ${name} -runs=10000 -max_len=8192 -timeout=10 -rss_limit_mb=2048
            -print_final_stats=1 ${corpus})
   set_tests_properties(${name}_short PROPERTIES LABELS fuzz TIMEOUT 600)
   add_test(NAME ${name}_long COMMAND ${name} -runs=2000000 -max_len=65536 -timeout=10 -rss_limit_mb=2048

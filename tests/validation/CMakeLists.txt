@@ -35,6 +35,15 @@ set_tests_properties(validation_hydrostatic_coarse validation_fluid_at_rest vali
   validation_fluid_parameters validation_dfsph_coarse validation_heat validation_elastic_coarse validation_candle_coarse
   validation_rigid_coarse validation_sand_coarse validation_cloth validation_emitter validation_control PROPERTIES
   LABELS validation TIMEOUT 600 ENVIRONMENT USPH_TEST_THREADS=1)
+# Seconds each took on one thread (2026-12-21), so that a fresh build's first ctest starts the longest first (later
+# runs order by their own measured times): in order of the file, the last of them left a core idle for minutes.
+foreach(cost rigid_coarse:130 control:90 cloth:70 elastic_coarse:55 timeline_coarse:50 candle_coarse:35
+        fluid_at_rest:33 sand_coarse:21 dfsph_coarse:17 emitter:12 dambreak_coarse:7 hydrostatic_coarse:6)
+  string(REPLACE ":" ";" pair ${cost})
+  list(GET pair 0 name)
+  list(GET pair 1 seconds)
+  set_tests_properties(validation_${name} PROPERTIES COST ${seconds})
+endforeach()
 add_test(NAME validation_hydrostatic_fine COMMAND test_hydrostatic --gtest_filter=HydrostaticFine.*)
 add_test(NAME validation_fluid_at_rest_fine COMMAND test_fluid_at_rest --gtest_filter=*Fine.*)
 add_test(NAME validation_taylor_green_fine COMMAND test_taylor_green --gtest_filter=TaylorGreenFine.*)
