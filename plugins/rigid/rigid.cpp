@@ -73,7 +73,8 @@ constexpr usph_behavior_desc make_rigid() {
       "something within the step. Fluids see the particles as "
       "moving boundaries and push back through them. Failure modes: a body thinner than two particles can be "
       "tunnelled through; bodies lighter than about a tenth of the fluid's density are unstable (explicit coupling), "
-      "under DFSPH bodies lighter than about a fifth of their added mass (a square below about 0.25 of the fluid's "
+      "under DFSPH (by a model, not measured) bodies lighter than about a fifth of their added mass (a square below "
+      "about 0.25 of the fluid's "
       "density; fluid README).",
       properties, channels, passes);
   d.hook_stages = 1u << USPH_STAGE_SETUP | 1u << USPH_STAGE_BEGIN | 1u << USPH_STAGE_END;
