@@ -43,7 +43,7 @@ struct HostApi {
     auto* h = static_cast<Simulation::HostContext*>(hc);
     Simulation& sim = *h->sim;
     Simulation::Call& call = *sim.calls_[size_t(h->call)];
-    if (channel >= call.channel_ids.size() || !counts) return USPH_INVALID_ARGUMENT;
+    if (channel >= call.channel_ids.size() || !counts || call.channel_ids[channel] < 0) return USPH_INVALID_ARGUMENT;
     Channel& c = sim.store_.channel(call.channel_ids[channel]);
     if (!c.spec().ragged) return USPH_INVALID_ARGUMENT;
     c.resize_ragged(std::span<const int32_t>(counts, size_t(sim.store_.size())));

@@ -44,6 +44,13 @@ void Simulation::plan_blend() {
   auto resolve = [&](Track& t, const std::string& what) {
     if (t.time_driven()) return;
     const auto id = store_.find(t.driver);
+    if (!id)
+      for (const auto& cp : calls_)
+        for (uint32_t k = 0; k < cp->desc->channel_count; ++k)
+          if ((cp->desc->channels[k].flags & USPH_CHANNEL_ON_REQUEST) && t.driver == cp->desc->channels[k].name)
+            throw SetupError(t.origin + what + ": driver '" + t.driver + "' is a channel that behavior '" +
+                             cp->desc->id + "' allocates only on request (USPH_CHANNEL_ON_REQUEST), which cannot "
+                             "drive a track");
     if (!id || store_.channel(*id).spec().type != ChannelType::real || store_.channel(*id).spec().components != 1 ||
         store_.channel(*id).spec().ragged) {
       std::string names;

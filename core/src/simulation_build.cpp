@@ -125,30 +125,40 @@ void Simulation::set_interaction(int a, int b, bool allow) {
   if (!allow) mask_overrides_off_.emplace_back(a, b);
 }
 
+namespace {
+ChannelSpec channel_spec(const usph_channel_desc& cd) {
+  ChannelSpec s;
+  s.name = cd.name;
+  s.doc = cd.doc ? cd.doc : "";
+  s.unit = cd.unit ? cd.unit : "";
+  s.type = ChannelType(cd.type);
+  s.components = cd.components;
+  s.persistent = (cd.flags & USPH_CHANNEL_PERSISTENT) != 0;
+  s.ragged = (cd.flags & USPH_CHANNEL_RAGGED) != 0;
+  s.output = (cd.flags & USPH_CHANNEL_NO_OUTPUT) == 0;
+  s.default_value = cd.default_value;
+  return s;
+}
+}  // namespace
+
+ChannelId Simulation::add_plugin_channel(const Call& c, const usph_channel_desc& cd) {
+  const ChannelSpec s = channel_spec(cd);
+  if (const std::string why = reserved_channel_reason(s.name); !why.empty())
+    throw PluginError(std::string("behavior '") + c.desc->id + "' (" + c.source + ") declares channel " + why);
+  try {
+    return store_.add_channel(s);
+  } catch (const std::invalid_argument& e) {
+    throw PluginError(std::string("behavior '") + c.desc->id + "' (" + c.source + "): " + e.what());
+  }
+}
+
+// Every channel but those on request (ABI 1.7), which wait for allocate_requested_channels (-1 until then).
 void Simulation::allocate_channels() {
   for (auto& c : calls_) {
     const usph_behavior_desc& d = *c->desc;
-    c->channel_ids.clear();
-    for (uint32_t k = 0; k < d.channel_count; ++k) {
-      const usph_channel_desc& cd = d.channels[k];
-      ChannelSpec s;
-      s.name = cd.name;
-      s.doc = cd.doc ? cd.doc : "";
-      s.unit = cd.unit ? cd.unit : "";
-      s.type = ChannelType(cd.type);
-      s.components = cd.components;
-      s.persistent = (cd.flags & USPH_CHANNEL_PERSISTENT) != 0;
-      s.ragged = (cd.flags & USPH_CHANNEL_RAGGED) != 0;
-      s.output = (cd.flags & USPH_CHANNEL_NO_OUTPUT) == 0;
-      s.default_value = cd.default_value;
-      if (const std::string why = reserved_channel_reason(s.name); !why.empty())
-        throw PluginError(std::string("behavior '") + d.id + "' (" + c->source + ") declares channel " + why);
-      try {
-        c->channel_ids.push_back(store_.add_channel(s));
-      } catch (const std::invalid_argument& e) {
-        throw PluginError(std::string("behavior '") + d.id + "' (" + c->source + "): " + e.what());
-      }
-    }
+    c->channel_ids.assign(d.channel_count, -1);
+    for (uint32_t k = 0; k < d.channel_count; ++k)
+      if (!(d.channels[k].flags & USPH_CHANNEL_ON_REQUEST)) c->channel_ids[k] = add_plugin_channel(*c, d.channels[k]);
     c->contexts.assign(size_t(d.pass_count) + 1, HostContext{});
     for (size_t p = 0; p <= d.pass_count; ++p) {
       c->contexts[p].sim = this;
@@ -158,20 +168,51 @@ void Simulation::allocate_channels() {
   }
 }
 
+usph_instance_info Simulation::instance_info(const Call& c, std::vector<const usph_real*>& props,
+                                             const std::string& name) const {
+  props.resize(c.uniform_values.size());
+  for (size_t k = 0; k < props.size(); ++k) props[k] = c.uniform_values[k].data();
+  usph_instance_info info{};
+  info.struct_size = sizeof(info);
+  info.dimensions = uint32_t(settings_.dimensions);
+  info.spacing = settings_.spacing;
+  info.support = support();
+  info.properties = props.data();
+  info.instance_name = name.c_str();
+  return info;
+}
+
+// ABI 1.7: the channels on request that an instance which can be active asks for, once its uniform values are
+// known; then an unrequested one that exists anyway (another behavior's channel of the same name) is shared.
+void Simulation::allocate_requested_channels() {
+  for (auto& cp : calls_) {
+    Call& c = *cp;
+    const usph_behavior_desc& d = *c.desc;
+    if (!c.potentially_active || !d.channel_requests) continue;
+    uint64_t asked = 0;
+    for (uint32_t k = 0; k < d.channel_count; ++k)
+      if (d.channels[k].flags & USPH_CHANNEL_ON_REQUEST) asked |= uint64_t(1) << k;
+    if (!asked) continue;
+    std::vector<const usph_real*> props;
+    const std::string name = instances_[size_t(c.instances.front())].name;
+    const usph_instance_info info = instance_info(c, props, name);
+    asked &= d.channel_requests(&info);
+    for (uint32_t k = 0; k < d.channel_count && k < 64; ++k)
+      if (asked & (uint64_t(1) << k)) c.channel_ids[k] = add_plugin_channel(c, d.channels[k]);
+  }
+  for (auto& cp : calls_)
+    for (uint32_t k = 0; k < cp->desc->channel_count; ++k)
+      if (cp->channel_ids[k] < 0 && store_.find(cp->desc->channels[k].name))
+        cp->channel_ids[k] = add_plugin_channel(*cp, cp->desc->channels[k]);
+}
+
 void Simulation::create_instances() {
   for (auto& cp : calls_) {
     Call& c = *cp;
     if (!c.potentially_active || !c.desc->create) continue;
-    std::vector<const usph_real*> props(c.uniform_values.size());
-    for (size_t k = 0; k < props.size(); ++k) props[k] = c.uniform_values[k].data();
-    usph_instance_info info{};
-    info.struct_size = sizeof(info);
-    info.dimensions = uint32_t(settings_.dimensions);
-    info.spacing = settings_.spacing;
-    info.support = support();
-    info.properties = props.data();
+    std::vector<const usph_real*> props;
     const std::string name = instances_[size_t(c.instances.front())].name;
-    info.instance_name = name.c_str();
+    const usph_instance_info info = instance_info(c, props, name);
     const usph_status st = c.desc->create(&info, &c.instance);
     if (st != USPH_OK)
       throw PluginError(std::string("behavior '") + c.desc->id + "' (" + c.source + ") could not create its instance '" +
@@ -196,6 +237,7 @@ void Simulation::prepare() {
   }
   plan_blend();
   evaluate_blend(true);
+  allocate_requested_channels();
   create_instances();
   prepared_ = true;
 }

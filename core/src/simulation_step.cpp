@@ -127,6 +127,11 @@ void Simulation::refresh_views() {
     x.properties = c.property_views.data();
     c.channel_views.resize(c.channel_ids.size());
     for (size_t k = 0; k < c.channel_ids.size(); ++k) {
+      // ABI 1.7: a channel on request that no instance asked for has no storage.
+      if (c.channel_ids[k] < 0) {
+        c.channel_views[k] = usph_channel_view{nullptr, nullptr, 0, c.desc->channels[k].type, c.desc->channels[k].components};
+        continue;
+      }
       Channel& ch = store_.channel(c.channel_ids[k]);
       c.channel_views[k] = usph_channel_view{ch.data(), ch.spec().ragged ? ch.offsets().data() : nullptr,
                                              ch.elements(), uint32_t(ch.spec().type), ch.spec().components};

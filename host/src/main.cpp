@@ -84,6 +84,7 @@ std::vector<std::string> channel_flags(uint32_t f) {
   out.push_back((f & USPH_CHANNEL_PERSISTENT) ? "persistent" : "scratch");
   if (f & USPH_CHANNEL_RAGGED) out.push_back("ragged");
   if (f & USPH_CHANNEL_NO_OUTPUT) out.push_back("no_output");
+  if (f & USPH_CHANNEL_ON_REQUEST) out.push_back("on_request");
   return out;
 }
 

@@ -114,6 +114,35 @@ bool copy_table(const T* src, uint32_t count, std::vector<T>& out, const char* w
   return true;
 }
 
+// Channel flags: a plugin built before ABI 1.7 could not mean USPH_CHANNEL_ON_REQUEST, so that bit is cleared;
+// from 1.7 on, unknown bits are refused, and a channel on request needs the callback that requests it.
+LoadResult check_channel_flags(const usph_behavior_desc& d, uint16_t minor, std::vector<usph_channel_desc>& channels,
+                               const std::string& where) {
+  constexpr uint32_t known = USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_RAGGED | USPH_CHANNEL_NO_OUTPUT | USPH_CHANNEL_ON_REQUEST;
+  for (size_t k = 0; k < channels.size(); ++k) {
+    usph_channel_desc& c = channels[k];
+    if (minor < 7) {
+      c.flags &= ~USPH_CHANNEL_ON_REQUEST;
+      continue;
+    }
+    const std::string name = std::string("channel '") + c.name + "'";
+    if (c.flags & ~known)
+      return {LoadStatus::invalid_descriptor,
+              where + name + " has unknown flags " + std::to_string(c.flags & ~known) + " (ABI " + host_version() +
+                  " knows USPH_CHANNEL_PERSISTENT = 1, USPH_CHANNEL_RAGGED = 2, USPH_CHANNEL_NO_OUTPUT = 4, "
+                  "USPH_CHANNEL_ON_REQUEST = 8)"};
+    if (!(c.flags & USPH_CHANNEL_ON_REQUEST)) continue;
+    if (!d.channel_requests)
+      return {LoadStatus::invalid_descriptor,
+              where + name + " is USPH_CHANNEL_ON_REQUEST but channel_requests is NULL: set it "
+                      "(usph::sdk::channel_requests<&fn>) or drop the flag"};
+    if (k >= 64)
+      return {LoadStatus::invalid_descriptor, where + name + " is USPH_CHANNEL_ON_REQUEST at entry " +
+                                                  std::to_string(k) + " of the table; only the first 64 can be requested"};
+  }
+  return {};
+}
+
 // Checks struct_size and version of a top-level descriptor (library or behavior).
 LoadResult check_header(uint32_t struct_size, uint16_t major, uint16_t minor, size_t host_size, const std::string& what,
                         const std::string& file) {
@@ -354,6 +383,7 @@ LoadResult PluginLoader::validate_and_register(Library& lib, const usph_library_
       if (c.type < USPH_CHANNEL_REAL || c.type > USPH_CHANNEL_PARTICLE_INDEX) return invalid(std::string("channel '") + c.name + "' has unknown type");
       if (c.components < 1 || c.components > 9) return invalid(std::string("channel '") + c.name + "' needs 1..9 components");
     }
+    if (LoadResult r = check_channel_flags(d, bd->abi_minor, lb->channels, file + ": " + where + ": "); !r.ok()) return r;
     for (size_t k = 0; k < lb->passes.size(); ++k) {
       const auto& p = lb->passes[k];
       const std::string pn = p.name ? p.name : "#" + std::to_string(k);

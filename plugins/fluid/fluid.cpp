@@ -27,7 +27,17 @@ usph_status choose_solver(const usph_pass_context& c) {
     return USPH_INVALID_ARGUMENT;
   }
   instance(c).dfsph = usph::sdk::get(c, pressure_solver, 0) == 1.0;
+  if (instance(c).dfsph && !(usph::sdk::allocated(c, kappa) && usph::sdk::allocated(c, reaction))) {
+    usph::sdk::report(c, USPH_LOG_ERROR, "the host did not allocate DFSPH's channels fluid_kappa and fluid_reaction");
+    return USPH_ERROR;
+  }
   return USPH_OK;
+}
+
+// ABI 1.7: DFSPH's warm start and pending reactions (40 B a particle) exist only in a scene that runs DFSPH.
+uint64_t channel_requests(const usph_instance_info& info) {
+  if (usph::sdk::get(info, pressure_solver) != 1.0) return 0;
+  return usph::sdk::request_bit(kappa) | usph::sdk::request_bit(reaction);
 }
 
 // A domain periodic on every axis has no free surface. The one-sided solves then aim at rho0 and cannot remove
@@ -150,7 +160,7 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.4.0",
+      "fluid", "1.5.0",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "
@@ -166,6 +176,7 @@ usph_behavior_desc make_fluid() {
   d.stage_hook = &usph::sdk::hook<&on_stage>;
   d.max_dt = &usph::sdk::max_dt<&max_dt>;
   d.boundary_lists = 1;
+  d.channel_requests = &usph::sdk::channel_requests<&channel_requests>;
   d.create = &usph::sdk::create_state<Instance>;
   d.destroy = &usph::sdk::destroy_state<Instance>;
   d.summary = &summary;

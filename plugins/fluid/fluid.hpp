@@ -88,12 +88,14 @@ inline constexpr usph_channel_desc channels[] = {
     usph::sdk::channel("fluid_kappa",
                        "DFSPH warm start: the last step's kappa of the constant-density solve times dt^2 (component "
                        "0) and of the divergence-free solve times dt (component 1)",
-                       "m^2", USPH_CHANNEL_REAL, 2, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT),
+                       "m^2", USPH_CHANNEL_REAL, 2,
+                       USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT | USPH_CHANNEL_ON_REQUEST),
     usph::sdk::channel("fluid_reaction",
                        "DFSPH, on a solid particle (no fluid weight, not a static boundary): the pressure impulse "
                        "its solves gave the fluid beside it, with the opposite sign, that the particle has not yet "
                        "received as a force",
-                       "kg m/s", USPH_CHANNEL_REAL, 3, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT),
+                       "kg m/s", USPH_CHANNEL_REAL, 3,
+                       USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_NO_OUTPUT | USPH_CHANNEL_ON_REQUEST),
 };
 
 inline constexpr auto volume = usph::sdk::channel_handle<usph_real>(channels, "fluid_volume");

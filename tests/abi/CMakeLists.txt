@@ -13,7 +13,7 @@ set_target_properties(abi_fx_plain PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
 set(usph_abi_fixtures abi_fx_plain)
 foreach(f good screen throws nan missing_entry abi_major2 real_size4 newer_minor oversized_behavior
           oversized_library null_kernel unadvertised dup_a dup_b init_failed builtin_channel shape_a shape_b
-          bad_default create_fails abi_1_0 scatter)
+          bad_default create_fails abi_1_0 scatter on_request on_request_unasked channel_flag_unknown)
   usph_add_behavior(abi_fx_${f} SOURCES fixtures/${f}.cpp OUTPUT_DIRECTORY "${USPH_ABI_FIXTURE_DIR}")
   list(APPEND usph_abi_fixtures abi_fx_${f})
 endforeach()

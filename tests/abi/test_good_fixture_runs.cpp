@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -151,3 +152,77 @@ TEST_F(GoodFixture, ClusterPassComputesEachSetsCentreOfMassAndTotalMass) {
 }
 
 }  // namespace
+
+// ABI 1.7: a channel on request exists only when an instance asks for it, or when another behavior declares it
+// plainly; unasked, the pass sees a NULL view and the store has no such channel.
+namespace {
+
+const std::string on_request_file = (fs::path(USPH_FIXTURE_DIR) / "abi_fx_on_request.so").string();
+
+struct PluginLoaderHolder {
+  usph::host::PluginLoader loader;
+  explicit PluginLoaderHolder(const std::string& file) {
+    const auto r = loader.load(file);
+    if (!r.ok()) throw std::runtime_error(r.message);
+  }
+};
+
+struct OnRequestRun {
+  bool allocated = false;
+  std::vector<double> counts, seen;
+  int64_t steps = 0;
+};
+
+OnRequestRun run_on_request(PluginLoaderHolder& h, double wants, bool with_sharer) {
+  SimulationSettings s;
+  s.spacing = 0.01;
+  s.dimensions = 2;
+  Simulation sim(s);
+  const int set = sim.add_set("blob", false);
+  const int call = sim.add_behavior(&h.loader.find("abi_on_request")->desc, on_request_file);
+  sim.use(set, sim.add_instance("asker", call, {{wants, 0.0, 0.0}}));
+  if (with_sharer) {
+    const int sharer = sim.add_behavior(&h.loader.find("abi_plain_sharer")->desc, on_request_file);
+    sim.use(set, sim.add_instance("sharer", sharer, {{0.0, 0.0, 0.0}}));
+  }
+  for (int k = 0; k < 10; ++k) sim.add_particles(set, {{0.01 * k, 0.0, 0.0}}, {0.0, 0.0, 0.0});
+  sim.setup();
+  sim.advance_to(0.05);
+  OnRequestRun r;
+  // The forces stage runs once per attempt: setup()'s initial state computes the first step's forces, and each
+  // step the next one's.
+  r.steps = sim.steps() + sim.rejected_steps();
+  const auto& ps = sim.particles();
+  const auto id = ps.find("abi_requested");
+  r.allocated = id.has_value();
+  const double* seen = ps.channel(*ps.find("abi_requested_seen")).reals();
+  r.seen.assign(seen, seen + ps.size());
+  if (id) r.counts.assign(ps.channel(*id).reals(), ps.channel(*id).reals() + ps.size());
+  return r;
+}
+
+}  // namespace
+
+TEST(OnRequestChannel, IsAllocatedOnlyWhenTheInstanceAsksForIt) {
+  PluginLoaderHolder h(on_request_file);
+  const OnRequestRun asked = run_on_request(h, 1.0, false);
+  ASSERT_TRUE(asked.allocated);
+  ASSERT_GE(asked.steps, 2);
+  for (size_t i = 0; i < asked.seen.size(); ++i) {
+    EXPECT_EQ(asked.seen[i], 1.0) << i;
+    EXPECT_EQ(asked.counts[i], double(asked.steps)) << i;
+  }
+  const OnRequestRun unasked = run_on_request(h, 0.0, false);
+  EXPECT_FALSE(unasked.allocated);
+  for (size_t i = 0; i < unasked.seen.size(); ++i) EXPECT_EQ(unasked.seen[i], -1.0) << i;
+}
+
+TEST(OnRequestChannel, DeclaredPlainlyByAnotherBehaviorIsSharedUnasked) {
+  PluginLoaderHolder h(on_request_file);
+  const OnRequestRun r = run_on_request(h, 0.0, true);
+  ASSERT_TRUE(r.allocated);
+  for (size_t i = 0; i < r.seen.size(); ++i) {
+    EXPECT_EQ(r.seen[i], 1.0) << i;
+    EXPECT_EQ(r.counts[i], double(r.steps)) << i;
+  }
+}

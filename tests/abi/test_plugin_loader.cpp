@@ -155,6 +155,36 @@ TEST(PluginLoaderRefuses, PassWithoutKernelAsInvalidDescriptor) {
   EXPECT_EQ(loader.find("abi_null_kernel"), nullptr);
 }
 
+TEST(PluginLoaderRefuses, ChannelOnRequestWithoutItsCallbackAsInvalidDescriptor) {
+  PluginLoader loader;
+  const std::string f = fixture("abi_fx_on_request_unasked.so");
+  const LoadResult r = loader.load(f);
+  EXPECT_EQ(r.status, LoadStatus::invalid_descriptor);
+  EXPECT_EQ(r.message, f + ": behavior 0 'abi_on_request_unasked': channel 'abi_warm_start' is USPH_CHANNEL_ON_REQUEST "
+                           "but channel_requests is NULL: set it (usph::sdk::channel_requests<&fn>) or drop the flag");
+  EXPECT_EQ(loader.find("abi_on_request_unasked"), nullptr);
+}
+
+TEST(PluginLoaderRefuses, UnknownChannelFlagAsInvalidDescriptorNamingTheKnownOnes) {
+  PluginLoader loader;
+  const std::string f = fixture("abi_fx_channel_flag_unknown.so");
+  const LoadResult r = loader.load(f);
+  EXPECT_EQ(r.status, LoadStatus::invalid_descriptor);
+  EXPECT_EQ(r.message, f + ": behavior 0 'abi_channel_flag_unknown': channel 'abi_odd' has unknown flags 16 (ABI " +
+                           host_abi + " knows USPH_CHANNEL_PERSISTENT = 1, USPH_CHANNEL_RAGGED = 2, "
+                           "USPH_CHANNEL_NO_OUTPUT = 4, USPH_CHANNEL_ON_REQUEST = 8)");
+}
+
+// A behavior built as ABI 1.6 could not mean bit 8 as USPH_CHANNEL_ON_REQUEST: the loader clears it (the channel is
+// then always allocated, as a 1.6 host did), where a 1.7 behavior keeps it.
+TEST(PluginLoaderLoads, OnRequestFlagOnlyFromAbi17Behaviors) {
+  PluginLoader loader;
+  const LoadResult r = loader.load(fixture("abi_fx_on_request.so"));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(loader.find("abi_on_request_1_6")->channels[0].flags, USPH_CHANNEL_PERSISTENT);
+  EXPECT_EQ(loader.find("abi_on_request")->channels[0].flags, USPH_CHANNEL_PERSISTENT | USPH_CHANNEL_ON_REQUEST);
+}
+
 TEST(PluginLoaderRefuses, UnadvertisedIdAsInvalidDescriptor) {
   PluginLoader loader;
   const std::string f = fixture("abi_fx_unadvertised.so");
@@ -261,9 +291,10 @@ TEST(PluginLoaderDiscover, PutsNonPluginsIntoSkippedAndPluginsIntoCandidates) {
   for (const auto& c : found) files.push_back(c.file.filename().string());
   EXPECT_EQ(files, (std::vector<std::string>{
                        "abi_fx_abi_1_0.so", "abi_fx_abi_major2.so", "abi_fx_bad_default.so",
-                       "abi_fx_builtin_channel.so", "abi_fx_create_fails.so", "abi_fx_dup_a.so", "abi_fx_dup_b.so",
-                       "abi_fx_good.so", "abi_fx_init_failed.so", "abi_fx_nan.so", "abi_fx_newer_minor.so",
-                       "abi_fx_null_kernel.so", "abi_fx_oversized_behavior.so", "abi_fx_oversized_library.so",
+                       "abi_fx_builtin_channel.so", "abi_fx_channel_flag_unknown.so", "abi_fx_create_fails.so",
+                       "abi_fx_dup_a.so", "abi_fx_dup_b.so", "abi_fx_good.so", "abi_fx_init_failed.so", "abi_fx_nan.so",
+                       "abi_fx_newer_minor.so", "abi_fx_null_kernel.so", "abi_fx_on_request.so",
+                       "abi_fx_on_request_unasked.so", "abi_fx_oversized_behavior.so", "abi_fx_oversized_library.so",
                        "abi_fx_real_size4.so", "abi_fx_scatter.so", "abi_fx_screen.so", "abi_fx_shape_a.so", "abi_fx_shape_b.so",
                        "abi_fx_throws.so", "abi_fx_unadvertised.so"}));
   // Discovery only screens: nothing is registered.

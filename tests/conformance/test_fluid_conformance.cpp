@@ -165,6 +165,25 @@ TEST(FluidConformance, DfsphInstanceOfWeightZeroChangesNothing) {
   EXPECT_EQ(final_state(false), final_state(true));
 }
 
+// ABI 1.7 channels on request: DFSPH's warm start (fluid_kappa) and pending reactions (fluid_reaction), 40 B a
+// particle, exist only in a scene that runs DFSPH; a WCSPH scene pays for neither.
+TEST(FluidChannels, DfsphChannelsExistOnlyWhereDfsphRuns) {
+  auto channels = [](const char* solver) {
+    auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak2d.yaml", 0.05,
+                                [solver](usph::host::SceneSpec& s) {
+                                  for (auto& b : s.behaviors)
+                                    if (b.name == "water") b.node["pressure_solver"] = solver;
+                                });
+    run->sim->setup();
+    run->sim->advance_to(0.01);
+    const auto& ps = run->sim->particles();
+    return std::array<bool, 3>{ps.find("fluid_volume").has_value(), ps.find("fluid_kappa").has_value(),
+                               ps.find("fluid_reaction").has_value()};
+  };
+  EXPECT_EQ(channels("wcsph"), (std::array<bool, 3>{true, false, false}));
+  EXPECT_EQ(channels("dfsph"), (std::array<bool, 3>{true, true, true}));
+}
+
 TEST(FluidConformance, SameResultWithOneAndTwoThreads) {
   auto final_state = [](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));

@@ -146,6 +146,7 @@ const std::vector<std::string> error_scenes = {
     "shape_cut_on_sheet",            // a sheet is one particle thick: nothing to cut
     "shape_cut_whole_shape",         // a cut that leaves out every point
     "max_rejected_share_zero",       // the rejected share that stops a run is in (0, 1]
+    "track_driver_on_request_channel",  // DFSPH's warm start exists only on request (ABI 1.7): no driver
 };
 
 class MalformedScene : public ::testing::TestWithParam<std::string> {};

@@ -22,8 +22,9 @@
  * neighbor list between a behavior's sets and the others: control particles); 1.5 appends
  * usph_behavior_desc.boundary_lists (boundary particles listed against the behavior's sets: a wall that takes its
  * pressure from the fluid beside it); 1.6 appends usph_pass_context.set_instances and instance_count (which of the
- * behavior's instances each set lists, so one merged call can keep apart bodies of different instances). A 1.0
- * plugin loads unchanged (the host zero-fills what it lacks).
+ * behavior's instances each set lists, so one merged call can keep apart bodies of different instances); 1.7 adds
+ * the channel flag USPH_CHANNEL_ON_REQUEST and appends usph_behavior_desc.channel_requests (a channel allocated only
+ * when an instance asks for it). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -70,7 +71,7 @@ extern "C" {
 #endif
 
 #define USPH_ABI_MAJOR 1
-#define USPH_ABI_MINOR 6
+#define USPH_ABI_MINOR 7
 
 /* The section that holds a plugin's exported aliases (at most 8 bytes), so the host can list them without
  * loading the file, the entry alias name, and the prefix of the alias that advertises each behavior id. */
@@ -151,6 +152,12 @@ typedef struct usph_real_view {
 #define USPH_CHANNEL_PERSISTENT 0x1u /* kept across steps (default: scratch, contents undefined at step start) */
 #define USPH_CHANNEL_RAGGED 0x2u     /* variable number of elements per particle (CSR) */
 #define USPH_CHANNEL_NO_OUTPUT 0x4u  /* not written to output frames */
+/* 1.7: allocated only when an instance asks for it through usph_behavior_desc.channel_requests (a solver's warm
+ * start that only one of the behavior's methods reads), so a scene pays for it only when it uses it. Unrequested,
+ * its view has data NULL (offsets NULL, component_stride 0) and the behavior must not touch it; a channel of the
+ * same name that another behavior declares without this flag or requests is allocated, and then both see it. Such
+ * a channel cannot drive a keyframe track (the requests come after the tracks are resolved). */
+#define USPH_CHANNEL_ON_REQUEST 0x8u
 
 typedef struct usph_channel_desc {
   uint32_t struct_size;
@@ -393,6 +400,12 @@ typedef struct usph_behavior_desc {
    * particles), so a pass can compute a value on the wall from the fluid beside it (the fluid's wall pressure,
    * Adami et al. 2012). The lists of the behavior's own particles are unchanged. 0: boundaries have none. */
   uint32_t boundary_lists;
+
+  /* 1.7, required when a channel carries USPH_CHANNEL_ON_REQUEST, else optional: bit k set asks the host to
+   * allocate the k-th channel of the table (k < 64; bits of channels without the flag are ignored). Called once,
+   * serially, before create(), with the info create() gets, for every instance that can be active; a scene's merged
+   * instances of one behavior are one call. A pure function of the info: it must not keep state. */
+  uint64_t (*channel_requests)(const usph_instance_info* info);
 } usph_behavior_desc;
 
 typedef struct usph_library_desc {

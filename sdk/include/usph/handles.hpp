@@ -158,6 +158,22 @@ T* data(const usph_pass_context& ctx, ChannelHandle<T> h, uint32_t c = 0) {
   return static_cast<T*>(v.data) + int64_t(c) * v.component_stride;
 }
 
+// ABI 1.7: whether the channel is allocated in this scene. A channel flagged USPH_CHANNEL_ON_REQUEST that no
+// instance asked for is not: its data is NULL and the behavior must not touch it.
+template <class T>
+bool allocated(const usph_pass_context& ctx, ChannelHandle<T> h) {
+  return ctx.channels[h.index].data != nullptr;
+}
+template <class T>
+bool allocated(const usph_pass_context& ctx, RaggedHandle<T> h) {
+  return ctx.channels[h.index].offsets != nullptr;
+}
+// The channel's bit in what usph_behavior_desc.channel_requests returns.
+template <class H>
+constexpr uint64_t request_bit(H h) {
+  return uint64_t(1) << h.index;
+}
+
 // A ragged channel: particle i owns elements [begin(i), end(i)); component c of element e is at(c)[e].
 template <class T>
 struct Ragged {

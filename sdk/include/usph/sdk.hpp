@@ -169,6 +169,18 @@ usph_status max_dt(const usph_pass_context* ctx, usph_real* out) noexcept {
   return guard(ctx, [&] { *out = Fn(*ctx); });
 }
 
+// usph::sdk::channel_requests<&fn>: usph_behavior_desc.channel_requests (ABI 1.7) from `uint64_t fn(const
+// usph_instance_info&)`, the request_bit()s of the USPH_CHANNEL_ON_REQUEST channels this instance uses. An
+// exception asks for every channel, which is what a host before 1.7 allocates.
+template <auto Fn>
+uint64_t channel_requests(const usph_instance_info* info) noexcept {
+  try {
+    return Fn(*info);
+  } catch (...) {
+    return ~uint64_t(0);
+  }
+}
+
 // usph::sdk::create_state<T> / destroy_state<T>: create() and destroy() for per-instance state that is a
 // default-constructed T (d.create = &usph::sdk::create_state<Instance>; d.destroy = &usph::sdk::destroy_state<Instance>).
 template <class T>

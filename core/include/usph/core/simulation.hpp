@@ -233,6 +233,9 @@ class Simulation {
   friend struct HostApi;
 
   void allocate_channels();
+  void allocate_requested_channels();
+  ChannelId add_plugin_channel(const Call& c, const usph_channel_desc& cd);
+  usph_instance_info instance_info(const Call& c, std::vector<const usph_real*>& props, const std::string& name) const;
   void plan_neighbors();
   void plan_wide_lists();
   void create_instances();
