@@ -168,17 +168,21 @@ void Simulation::allocate_channels() {
   }
 }
 
-usph_instance_info Simulation::instance_info(const Call& c, std::vector<const usph_real*>& props,
-                                             const std::string& name) const {
-  props.resize(c.uniform_values.size());
-  for (size_t k = 0; k < props.size(); ++k) props[k] = c.uniform_values[k].data();
+usph_instance_info Simulation::instance_info(const Call& c, InstanceInfoStorage& store, const std::string& name) const {
+  store.properties.resize(c.uniform_values.size());
+  store.varies.resize(c.uniform_values.size());
+  for (size_t k = 0; k < c.uniform_values.size(); ++k) {
+    store.properties[k] = c.uniform_values[k].data();
+    store.varies[k] = c.property_channels[k] >= 0 ? 1 : 0;
+  }
   usph_instance_info info{};
   info.struct_size = sizeof(info);
   info.dimensions = uint32_t(settings_.dimensions);
   info.spacing = settings_.spacing;
   info.support = support();
-  info.properties = props.data();
+  info.properties = store.properties.data();
   info.instance_name = name.c_str();
+  info.property_varies = store.varies.data();
   return info;
 }
 
@@ -193,7 +197,7 @@ void Simulation::allocate_requested_channels() {
     for (uint32_t k = 0; k < d.channel_count; ++k)
       if (d.channels[k].flags & USPH_CHANNEL_ON_REQUEST) asked |= uint64_t(1) << k;
     if (!asked) continue;
-    std::vector<const usph_real*> props;
+    InstanceInfoStorage props;
     const std::string name = instances_[size_t(c.instances.front())].name;
     const usph_instance_info info = instance_info(c, props, name);
     asked &= d.channel_requests(&info);
@@ -210,7 +214,7 @@ void Simulation::create_instances() {
   for (auto& cp : calls_) {
     Call& c = *cp;
     if (!c.potentially_active || !c.desc->create) continue;
-    std::vector<const usph_real*> props;
+    InstanceInfoStorage props;
     const std::string name = instances_[size_t(c.instances.front())].name;
     const usph_instance_info info = instance_info(c, props, name);
     const usph_status st = c.desc->create(&info, &c.instance);

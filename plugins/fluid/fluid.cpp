@@ -27,17 +27,24 @@ usph_status choose_solver(const usph_pass_context& c) {
     return USPH_INVALID_ARGUMENT;
   }
   instance(c).dfsph = usph::sdk::get(c, pressure_solver, 0) == 1.0;
-  if (instance(c).dfsph && !(usph::sdk::allocated(c, kappa) && usph::sdk::allocated(c, reaction))) {
-    usph::sdk::report(c, USPH_LOG_ERROR, "the host did not allocate DFSPH's channels fluid_kappa and fluid_reaction");
+  // What channel_requests asked for must be there (a host that allocates nothing it was asked for is broken).
+  const bool missing = (instance(c).dfsph && !(usph::sdk::allocated(c, kappa) && usph::sdk::allocated(c, reaction))) ||
+                       (xsph_on(c) && !usph::sdk::allocated(c, xsph_dv));
+  if (missing) {
+    usph::sdk::report(c, USPH_LOG_ERROR, "the host did not allocate the channels this fluid asked for");
     return USPH_ERROR;
   }
   return USPH_OK;
 }
 
-// ABI 1.7: DFSPH's warm start and pending reactions (40 B a particle) exist only in a scene that runs DFSPH.
+// ABI 1.7: the XSPH correction (24 B a particle) exists only where XSPH can be on (the passes' xsph_on), DFSPH's
+// warm start and pending reactions (40 B) only in a scene that runs DFSPH.
 uint64_t channel_requests(const usph_instance_info& info) {
-  if (usph::sdk::get(info, pressure_solver) != 1.0) return 0;
-  return usph::sdk::request_bit(kappa) | usph::sdk::request_bit(reaction);
+  uint64_t bits = 0;
+  if (usph::sdk::varies(info, xsph) || usph::sdk::get(info, xsph) != 0.0) bits |= usph::sdk::request_bit(xsph_dv);
+  if (usph::sdk::get(info, pressure_solver) == 1.0)
+    bits |= usph::sdk::request_bit(kappa) | usph::sdk::request_bit(reaction);
+  return bits;
 }
 
 // A domain periodic on every axis has no free surface. The one-sided solves then aim at rho0 and cannot remove

@@ -84,7 +84,7 @@ inline constexpr usph_channel_desc channels[] = {
                        "1 / sum_k W_bk for boundary particles",
                        "m^3", USPH_CHANNEL_REAL, 1, USPH_CHANNEL_PERSISTENT),
     usph::sdk::channel("fluid_xsph_dv", "XSPH velocity correction of the step", "m/s", USPH_CHANNEL_REAL, 3,
-                       USPH_CHANNEL_NO_OUTPUT),
+                       USPH_CHANNEL_NO_OUTPUT | USPH_CHANNEL_ON_REQUEST),
     usph::sdk::channel("fluid_kappa",
                        "DFSPH warm start: the last step's kappa of the constant-density solve times dt^2 (component "
                        "0) and of the divergence-free solve times dt (component 1)",
@@ -180,6 +180,10 @@ inline bool is_boundary(const usph_pass_context& c, int32_t i) { return c.set_is
 // A moving particle that carries no fluid (a rigid, elastic, cloth or sand particle): a moving boundary to the fluid.
 inline bool is_solid(const usph_pass_context& c, int32_t i) {
   return usph::sdk::weight(c, i) == 0.0 && !is_boundary(c, i);
+}
+// Uniform zero is the common case: the XSPH sums are skipped, and the channel fluid_xsph_dv is not even allocated.
+inline bool xsph_on(const usph_pass_context& c) {
+  return !(usph::sdk::uniform(c, xsph) && usph::sdk::get(c, xsph, 0) == 0.0);
 }
 inline double sound_speed(const usph_pass_context& c, int32_t i) {
   const double given = usph::sdk::get(c, speed_of_sound, i);

@@ -291,11 +291,6 @@ template <class G, bool Xsph, bool Pressure, uint32_t Type>
   }
 }
 
-bool xsph_on(const usph_pass_context& c) {
-  // Uniform zero is the common case: skip the XSPH sums entirely.
-  return !(usph::sdk::uniform(c, xsph) && usph::sdk::get(c, xsph, 0) == 0.0);
-}
-
 template <uint32_t Type>
 [[gnu::always_inline]] inline void forces_for_kernel(const usph_pass_context& c) {
   const bool x = xsph_on(c);

@@ -149,7 +149,7 @@ TEST(PluginCli, PluginsListsBuiltinsChannelsAndPasses) {
             std::string::npos)
       << r.output;
   const CommandResult text = run_in(fixtures, "plugins");
-  EXPECT_NE(text.output.find("  channel fluid_xsph_dv [real x3, scratch, no_output, m/s]: "), std::string::npos)
+  EXPECT_NE(text.output.find("  channel fluid_xsph_dv [real x3, scratch, no_output, on_request, m/s]: "), std::string::npos)
       << text.output;
   EXPECT_NE(text.output.find("density (pair, density)"), std::string::npos) << text.output;
 }

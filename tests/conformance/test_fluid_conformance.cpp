@@ -166,22 +166,28 @@ TEST(FluidConformance, DfsphInstanceOfWeightZeroChangesNothing) {
 }
 
 // ABI 1.7 channels on request: DFSPH's warm start (fluid_kappa) and pending reactions (fluid_reaction), 40 B a
-// particle, exist only in a scene that runs DFSPH; a WCSPH scene pays for neither.
-TEST(FluidChannels, DfsphChannelsExistOnlyWhereDfsphRuns) {
-  auto channels = [](const char* solver) {
+// particle, exist only in a scene that runs DFSPH, and the XSPH correction (fluid_xsph_dv, 24 B) only where XSPH
+// can be on: a constant nonzero xsph, or one that a track may raise from 0.
+TEST(FluidChannels, EachExistsOnlyWhereTheFluidCanUseIt) {
+  auto channels = [](const char* solver, const char* xsph) {
     auto run = validation::load(std::string(USPH_SOURCE_DIR) + "/examples/scenes/dambreak2d.yaml", 0.05,
-                                [solver](usph::host::SceneSpec& s) {
+                                [&](usph::host::SceneSpec& s) {
                                   for (auto& b : s.behaviors)
-                                    if (b.name == "water") b.node["pressure_solver"] = solver;
+                                    if (b.name == "water") {
+                                      b.node["pressure_solver"] = solver;
+                                      if (xsph) b.node["xsph"] = YAML::Load(xsph);
+                                    }
                                 });
     run->sim->setup();
     run->sim->advance_to(0.01);
     const auto& ps = run->sim->particles();
-    return std::array<bool, 3>{ps.find("fluid_volume").has_value(), ps.find("fluid_kappa").has_value(),
-                               ps.find("fluid_reaction").has_value()};
+    return std::array<bool, 4>{ps.find("fluid_volume").has_value(), ps.find("fluid_xsph_dv").has_value(),
+                               ps.find("fluid_kappa").has_value(), ps.find("fluid_reaction").has_value()};
   };
-  EXPECT_EQ(channels("wcsph"), (std::array<bool, 3>{true, false, false}));
-  EXPECT_EQ(channels("dfsph"), (std::array<bool, 3>{true, true, true}));
+  EXPECT_EQ(channels("wcsph", nullptr), (std::array<bool, 4>{true, false, false, false}));
+  EXPECT_EQ(channels("dfsph", nullptr), (std::array<bool, 4>{true, false, true, true}));
+  EXPECT_EQ(channels("wcsph", "0.3"), (std::array<bool, 4>{true, true, false, false}));
+  EXPECT_EQ(channels("wcsph", "{track: [[0.5, 0], [1, 0.3]]}"), (std::array<bool, 4>{true, true, false, false}));
 }
 
 TEST(FluidConformance, SameResultWithOneAndTwoThreads) {

@@ -168,6 +168,42 @@ TEST(SdkPinned, ReadsTheFlagOnlyFromAContextThatHasIt) {
   EXPECT_FALSE(usph::sdk::pinned(c, 1));
 }
 
+// ABI 1.7's channels on request: allocated() is false for a NULL view (a ragged one by its offsets, since an
+// allocated ragged channel may hold no elements yet), and request_bit() is the handle's table index.
+TEST(SdkChannelRequests, AllocatedReadsTheViewAndRequestBitTheIndex) {
+  double flat_v[4] = {1, 2, 3, 4};
+  const int32_t ring_off[3] = {0, 0, 0};
+  usph_channel_view channels[2] = {{flat_v, nullptr, 2, USPH_CHANNEL_REAL, 2},
+                                   {nullptr, ring_off, 0, USPH_CHANNEL_PARTICLE_INDEX, 1}};
+  usph_pass_context c{};
+  c.channels = channels;
+  EXPECT_TRUE(usph::sdk::allocated(c, flat));
+  EXPECT_TRUE(usph::sdk::allocated(c, ring));
+  channels[0] = usph_channel_view{nullptr, nullptr, 0, USPH_CHANNEL_REAL, 2};
+  channels[1] = usph_channel_view{nullptr, nullptr, 0, USPH_CHANNEL_PARTICLE_INDEX, 1};
+  EXPECT_FALSE(usph::sdk::allocated(c, flat));
+  EXPECT_FALSE(usph::sdk::allocated(c, ring));
+  EXPECT_EQ(usph::sdk::request_bit(flat), uint64_t(1));
+  EXPECT_EQ(usph::sdk::request_bit(ring), uint64_t(2));
+}
+
+// ABI 1.7's property_varies, through usph::sdk::varies: the flag from an info that holds it; true (so a request
+// errs towards allocating) from an older host's smaller info or a NULL array.
+TEST(SdkChannelRequests, VariesReadsTheFlagOnlyFromAnInfoThatHasIt) {
+  const uint8_t flags[3] = {0, 1, 0};
+  usph_instance_info info{};
+  info.struct_size = sizeof(usph_instance_info);
+  info.property_varies = flags;
+  EXPECT_FALSE(usph::sdk::varies(info, alpha));
+  EXPECT_TRUE(usph::sdk::varies(info, wind));
+  EXPECT_FALSE(usph::sdk::varies(info, count));
+  info.property_varies = nullptr;
+  EXPECT_TRUE(usph::sdk::varies(info, alpha));
+  info.property_varies = flags;
+  info.struct_size = uint32_t(offsetof(usph_instance_info, property_varies));
+  EXPECT_TRUE(usph::sdk::varies(info, alpha));
+}
+
 // ABI 1.2's period_origin, through usph::sdk::wrap: into [origin, origin + period) on a periodic axis, as the host
 // wraps; unchanged on a bounded axis or from an older host's smaller context.
 TEST(SdkWrap, WrapsIntoThePeriodicIntervalAsTheHostDoes) {

@@ -24,7 +24,7 @@
  * pressure from the fluid beside it); 1.6 appends usph_pass_context.set_instances and instance_count (which of the
  * behavior's instances each set lists, so one merged call can keep apart bodies of different instances); 1.7 adds
  * the channel flag USPH_CHANNEL_ON_REQUEST and appends usph_behavior_desc.channel_requests (a channel allocated only
- * when an instance asks for it). A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
+ * when an instance asks for it) and usph_instance_info.property_varies. A 1.0 plugin loads unchanged (the host zero-fills what it lacks).
  *
  * Units. SI throughout. A 2D scene is a slice of unit depth: a particle's mass is rest_density * d^2, in kg per
  * metre of depth; density stays kg/m^3 and pressure Pa; a force per particle is N per metre of depth (so an
@@ -336,6 +336,10 @@ typedef struct usph_instance_info {
   usph_real support;
   const usph_real* const* properties; /* per property, pointer to its 1 or 3 values */
   const char* instance_name;
+  /* 1.7: per property, 1 where passes will see it vary (keyframed, following a channel, or differing between the
+   * sets and merged instances: a view with stride 1), so properties holds only its value at the start; 0 where
+   * that value holds for every particle and step. Read it through usph::sdk::varies, which checks struct_size. */
+  const uint8_t* property_varies;
 } usph_instance_info;
 
 typedef struct usph_behavior_desc {

@@ -144,6 +144,15 @@ inline std::array<double, 3> get(const usph_pass_context& ctx, Vec3Property p, i
 inline bool uniform(const usph_pass_context& ctx, ScalarProperty p) { return ctx.properties[p.index].stride == 0; }
 inline bool uniform(const usph_pass_context& ctx, Vec3Property p) { return ctx.properties[p.index].stride == 0; }
 
+// ABI 1.7: whether the property varies over particles or steps (keyframed, channel-driven, or different between
+// sets or merged instances), so that the value below is only its value at the start. A 1.6 host does not say: true.
+inline bool varies(const usph_instance_info& info, uint32_t property) {
+  return info.struct_size < offsetof(usph_instance_info, property_varies) + sizeof(info.property_varies) ||
+         !info.property_varies || info.property_varies[property] != 0;
+}
+inline bool varies(const usph_instance_info& info, ScalarProperty p) { return varies(info, p.index); }
+inline bool varies(const usph_instance_info& info, Vec3Property p) { return varies(info, p.index); }
+
 // The instance's uniform values, as create() sees them.
 inline double get(const usph_instance_info& info, ScalarProperty p) { return info.properties[p.index][0]; }
 inline std::array<double, 3> get(const usph_instance_info& info, Vec3Property p) {

@@ -235,7 +235,12 @@ class Simulation {
   void allocate_channels();
   void allocate_requested_channels();
   ChannelId add_plugin_channel(const Call& c, const usph_channel_desc& cd);
-  usph_instance_info instance_info(const Call& c, std::vector<const usph_real*>& props, const std::string& name) const;
+  // What instance_info points into: the uniform values' addresses and whether each property varies.
+  struct InstanceInfoStorage {
+    std::vector<const usph_real*> properties;
+    std::vector<uint8_t> varies;
+  };
+  usph_instance_info instance_info(const Call& c, InstanceInfoStorage& store, const std::string& name) const;
   void plan_neighbors();
   void plan_wide_lists();
   void create_instances();
