@@ -1,8 +1,8 @@
 // Where NeighborGrid::build writes its lists: each fixed block of cells (a contiguous particle range) lists
 // straight into its own region of neighbors_, reserved from what its particles held at the last build plus an
 // eighth, and the regions are then closed up in block order. So the lists are held once, not once in per-block
-// buffers and again in the CSR array. A block that outgrows its region goes on in a buffer of its own, and that
-// build copies every block through buffers.
+// buffers and again in the CSR array. A block that outgrows its region goes on in a buffer of its own; only when
+// such blocks outgrow the slack of the blocks before them too does that build copy every block through buffers.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -69,19 +69,35 @@ void NeighborGrid::close_up(const std::vector<ListSink>& sinks, const std::vecto
       throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
     offsets_[size_t(i) + 1] = int32_t(next);
   }
-  const bool overflow = std::any_of(sinks.begin(), sinks.end(), [](const ListSink& k) { return k.overflowed; });
   const size_t total = size_t(offsets_[size_t(n)]);
-  if (!overflow) {
-    // Closing up in block order is safe: a block's lists only move down, onto space the blocks before it left.
+  // In place when every block's lists fit below where the next block's still lie: a block that kept to its region
+  // moves down (onto space the blocks before it left), one that outgrew it is copied from its buffer, which holds
+  // all of its lists. The regions' slack of an eighth usually absorbs the few blocks that outgrow theirs (DFSPH's
+  // large steps: 9 of 662 blocks a step on the 3D dam break), so they no longer send every block through a buffer.
+  last_build_ = ListBuildStats{};
+  for (const ListSink& k : sinks) last_build_.outgrown_blocks += k.overflowed ? 1 : 0;
+  bool in_place = true;
+  for (size_t b = 0; b < blocks && in_place; ++b) {
+    const int64_t to = offsets_[size_t(block_particles(b, block).first)];
+    in_place = sinks[b].overflowed ? to + sinks[b].size <= region[b + 1] : to <= region[b];
+  }
+  if (in_place) {
     for (size_t b = 0; b < blocks; ++b) {
-      const int32_t* from = neighbors_.data() + region[b];
       int32_t* to = neighbors_.data() + offsets_[size_t(block_particles(b, block).first)];
+      if (sinks[b].overflowed) {
+        std::copy(block_buffers_[b].begin(), block_buffers_[b].end(), to);
+        std::vector<int32_t>().swap(block_buffers_[b]);
+        continue;
+      }
+      const int32_t* from = neighbors_.data() + region[b];
       if (from != to && sinks[b].size > 0) std::memmove(to, from, size_t(sinks[b].size) * sizeof(int32_t));
     }
     neighbors_.resize(total);
     return;
   }
-  // Rare: a block outgrew its region. Every block's lists go through its buffer, then into place.
+  // Rare: the blocks that outgrew their regions hold more than the slack of those before them. Every block's
+  // lists go through its buffer, then into place.
+  last_build_.buffered = true;
   for (size_t b = 0; b < blocks; ++b)
     if (!sinks[b].overflowed)
       block_buffers_[b].assign(neighbors_.data() + region[b], neighbors_.data() + region[b] + sinks[b].size);

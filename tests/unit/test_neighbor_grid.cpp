@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -223,8 +224,9 @@ TEST(NeighborGrid, ResortAfterSmallMovesEqualsAFullSort) {
   }
 }
 
-// The lists are written into regions reserved from the last build's sizes and then closed up; a region that
-// overflows sends its block through a buffer. Whatever the history (lists that grow far past the reserve as
+// The lists are written into regions reserved from the last build's sizes and then closed up; a block that
+// outgrows its region goes on in a buffer, and is closed up in place when the slack of the blocks before it holds
+// the excess, else every block goes through a buffer. Whatever the history (lists that grow far past the reserve as
 // particles crowd together, a store that grows, lists that shrink), every build must equal a fresh grid's first
 // build (which counts before it lists) entry for entry, and the brute-force search as a set.
 TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
@@ -242,21 +244,30 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   InteractionMask mask(1);
   NeighborGrid warm(gs);
   std::vector<int32_t> perm;
-  // Rounds: as placed; half the particles pulled into a corner (their lists grow several-fold); 600 more
-  // particles there; everything spread out again.
-  for (int round = 0; round < 4; ++round) {
+  // Rounds: as placed; the particles near the centre squeezed towards it (a few blocks outgrow their regions,
+  // the others' slack absorbs it: closed up in place); half the particles pulled into a corner (their lists grow
+  // several-fold: every block through a buffer); 600 more particles there; everything spread out again.
+  std::vector<NeighborGrid::ListBuildStats> stats;
+  for (int round = 0; round < 5; ++round) {
     const int32_t n = ps.size();
     if (round == 1)
+      for (int32_t i = 0; i < n; ++i) {
+        double r2 = 0.0;
+        for (int a = 0; a < 3; ++a) r2 += (ps.x(a)[i] - 0.5) * (ps.x(a)[i] - 0.5);
+        if (r2 < 0.2 * 0.2)
+          for (int a = 0; a < 3; ++a) ps.x(a)[i] = 0.5 + 0.5 * (ps.x(a)[i] - 0.5);
+      }
+    if (round == 2)
       for (int32_t i = 0; i < n; i += 2)
         for (int a = 0; a < 3; ++a) ps.x(a)[i] *= 0.3;
-    if (round == 2) {
+    if (round == 3) {
       const int32_t first = ps.append(600);
       for (int32_t i = first; i < ps.size(); ++i) {
         for (int a = 0; a < 3; ++a) ps.x(a)[i] = 0.3 * u(rng);
         ps.ids()[i] = i;
       }
     }
-    if (round == 3)
+    if (round == 4)
       for (int32_t i = 0; i < ps.size(); ++i)
         for (int a = 0; a < 3; ++a) ps.x(a)[i] = 3.0 * u(rng);
     const int32_t m = ps.size();
@@ -265,6 +276,9 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
     ps.permute(perm);
     const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
     warm.build(sorted, ps.sets(), mask, m);
+    stats.push_back(warm.last_list_build());
+    std::printf("round %d: %d blocks outgrew their regions, %s\n", round, stats.back().outgrown_blocks,
+                stats.back().buffered ? "through buffers" : "in place");
     NeighborGrid fresh(gs);
     fresh.sort(sorted, m, perm);
     fresh.build(sorted, ps.sets(), mask, m);
@@ -276,4 +290,8 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
         listed.emplace(ps.ids()[i], ps.ids()[warm.neighbors()[size_t(k)]]);
     EXPECT_EQ(listed, brute_force(ps, gs, mask)) << "round " << round;
   }
+  // Both ways of closing up were taken (the figures printed above).
+  EXPECT_GE(stats[1].outgrown_blocks, 1);
+  EXPECT_FALSE(stats[1].buffered);
+  EXPECT_TRUE(stats[2].buffered);
 }

@@ -72,6 +72,13 @@ class NeighborGrid {
   int64_t pair_count() const { return int64_t(neighbors_.size()); }
   int64_t cell_count() const { return int64_t(cell_keys_.size()); }
   const GridSettings& settings() const { return settings_; }
+  // The last build: the blocks of cells whose lists outgrew the region reserved for them, and whether that sent
+  // every block through a buffer (they outgrew the slack of the blocks before them too) instead of closing up in place.
+  struct ListBuildStats {
+    int32_t outgrown_blocks = 0;
+    bool buffered = false;
+  };
+  const ListBuildStats& last_list_build() const { return last_build_; }
   // Cells a Morton key addresses along one non-periodic axis (2^21 in 3D, 2^31 in 2D), margins included.
   static int64_t max_cells(int dimensions);
   // Cell edge per axis (>= H; periodic axes divide their period evenly).
@@ -103,6 +110,7 @@ class NeighborGrid {
   bool use_table_ = false;
   std::vector<int32_t> offsets_, neighbors_;
   std::vector<int32_t> counts_;
+  ListBuildStats last_build_;
   // Where a block of cells lists its neighbors: a reserved region of neighbors_, then (past its capacity) a buffer
   // of its own. A sink with no region and no buffer only counts.
   struct ListSink {
