@@ -194,7 +194,8 @@ void Simulation::allocate_requested_channels() {
     const usph_behavior_desc& d = *c.desc;
     if (!c.potentially_active || !d.channel_requests) continue;
     uint64_t asked = 0;
-    for (uint32_t k = 0; k < d.channel_count; ++k)
+    // The loader refuses the flag past entry 64; a descriptor handed in directly is held to that here.
+    for (uint32_t k = 0; k < d.channel_count && k < 64; ++k)
       if (d.channels[k].flags & USPH_CHANNEL_ON_REQUEST) asked |= uint64_t(1) << k;
     if (!asked) continue;
     InstanceInfoStorage props;
