@@ -295,3 +295,48 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   EXPECT_FALSE(stats[1].buffered);
   EXPECT_TRUE(stats[2].buffered);
 }
+
+// Many small squeezes and spreads at random places, as a fluid's large steps make them: every build closed up in
+// place around the outgrown blocks (or through buffers) equals a fresh grid's, entry for entry.
+TEST(NeighborGrid, ListsEqualAFreshBuildUnderRandomLocalSqueezes) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  GridSettings gs;
+  gs.dimensions = 3;
+  gs.support = 0.1;
+  ParticleStore ps;
+  ps.append(3000);
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    for (int a = 0; a < 3; ++a) ps.x(a)[i] = u(rng);
+    ps.ids()[i] = i;
+  }
+  InteractionMask mask(1);
+  NeighborGrid warm(gs);
+  std::vector<int32_t> perm;
+  int in_place_with_outgrown = 0, buffered = 0;
+  for (int round = 0; round < 30; ++round) {
+    // A ball of radius 0.1-0.2 squeezed towards its centre (factor 0.4-0.8) or spread from it (1.25-1.6).
+    const double cx = u(rng), cy = u(rng), cz = u(rng), radius = 0.1 + 0.1 * u(rng);
+    const double f = round % 2 ? 0.4 + 0.4 * u(rng) : 1.25 + 0.35 * u(rng);
+    for (int32_t i = 0; i < ps.size(); ++i) {
+      const double d[3] = {ps.x(0)[i] - cx, ps.x(1)[i] - cy, ps.x(2)[i] - cz};
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= radius * radius) continue;
+      ps.x(0)[i] = cx + f * d[0], ps.x(1)[i] = cy + f * d[1], ps.x(2)[i] = cz + f * d[2];
+    }
+    const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    warm.sort(xs, ps.size(), perm);
+    ps.permute(perm);
+    const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    warm.build(sorted, ps.sets(), mask, ps.size());
+    const auto stats = warm.last_list_build();
+    if (stats.outgrown_blocks > 0) ++(stats.buffered ? buffered : in_place_with_outgrown);
+    NeighborGrid fresh(gs);
+    fresh.sort(sorted, ps.size(), perm);
+    fresh.build(sorted, ps.sets(), mask, ps.size());
+    ASSERT_EQ(warm.offsets(), fresh.offsets()) << "round " << round;
+    ASSERT_EQ(warm.neighbors(), fresh.neighbors()) << "round " << round;
+  }
+  std::printf("30 rounds: %d closed up in place around outgrown blocks, %d through buffers\n", in_place_with_outgrown,
+              buffered);
+  EXPECT_GE(in_place_with_outgrown, 1);
+}
