@@ -7,6 +7,9 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <string>
+
+#include <unistd.h>
 
 #include <tbb/global_control.h>
 
@@ -17,7 +20,10 @@ namespace {
 // up and down: the two blocks' behavior entries (plain names, or {use: NAME, weight: ...}).
 std::string shear_box(const std::string& fluid, const std::string& scene_keys, const std::string& up = "water",
                       const std::string& down = "heavy") {
-  const std::string path = testing::TempDir() + "shear_box.yaml";
+  // One file per test and process: ctest runs these tests side by side, and a shared name was read half-written.
+  const std::string path = testing::TempDir() + "shear_box_" +
+                           testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << "scene: {dimensions: 2, end: 0.2, particle_spacing: 0.05, periodic: {x: [0, 1], y: [0, 1]}" +
                              scene_keys + "}\n"
                          "behaviors:\n"
