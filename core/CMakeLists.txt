@@ -7,6 +7,7 @@ add_library(usph_core STATIC
   src/simulation_build.cpp
   src/simulation_blend.cpp
   src/simulation_step.cpp
+  src/simulation_views.cpp
   src/simulation_checkpoint.cpp
   src/simulation_pass_checks.cpp
   src/simulation_emit.cpp

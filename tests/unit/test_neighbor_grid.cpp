@@ -224,6 +224,16 @@ TEST(NeighborGrid, ResortAfterSmallMovesEqualsAFullSort) {
   }
 }
 
+// n particles placed uniformly at random in the unit cube, global ids 0..n-1.
+static void fill_unit_cube(ParticleStore& ps, int32_t n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ps.append(n);
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    for (int a = 0; a < 3; ++a) ps.x(a)[i] = u(rng);
+    ps.ids()[i] = i;
+  }
+}
+
 // The lists are written into regions reserved from the last build's sizes and then closed up; a block that
 // outgrows its region goes on in a buffer, and is closed up in place when the slack of the blocks before it holds
 // the excess, else every block goes through a buffer. Whatever the history (lists that grow far past the reserve as
@@ -236,11 +246,7 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   gs.dimensions = 3;
   gs.support = 0.11;
   ParticleStore ps;
-  ps.append(1200);
-  for (int32_t i = 0; i < ps.size(); ++i) {
-    for (int a = 0; a < 3; ++a) ps.x(a)[i] = u(rng);
-    ps.ids()[i] = i;
-  }
+  fill_unit_cube(ps, 1200, rng);
   InteractionMask mask(1);
   NeighborGrid warm(gs);
   std::vector<int32_t> perm;
@@ -305,11 +311,7 @@ TEST(NeighborGrid, ListsEqualAFreshBuildUnderRandomLocalSqueezes) {
   gs.dimensions = 3;
   gs.support = 0.1;
   ParticleStore ps;
-  ps.append(3000);
-  for (int32_t i = 0; i < ps.size(); ++i) {
-    for (int a = 0; a < 3; ++a) ps.x(a)[i] = u(rng);
-    ps.ids()[i] = i;
-  }
+  fill_unit_cube(ps, 3000, rng);
   InteractionMask mask(1);
   NeighborGrid warm(gs);
   std::vector<int32_t> perm;
