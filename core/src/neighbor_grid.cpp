@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <tbb/blocked_range.h>
+#include <tbb/cache_aligned_allocator.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -16,7 +17,7 @@
 namespace usph::core {
 
 namespace {
-uint64_t spread2(uint64_t v) {
+inline uint64_t spread2(uint64_t v) {
   v &= 0xffffffffull;
   v = (v | (v << 16)) & 0x0000ffff0000ffffull;
   v = (v | (v << 8)) & 0x00ff00ff00ff00ffull;
@@ -34,7 +35,7 @@ uint64_t compact2(uint64_t v) {
   v = (v | (v >> 16)) & 0x00000000ffffffffull;
   return v;
 }
-uint64_t spread3(uint64_t v) {
+inline uint64_t spread3(uint64_t v) {
   v &= 0x1fffffull;
   v = (v | (v << 32)) & 0x1f00000000ffffull;
   v = (v | (v << 16)) & 0x1f0000ff0000ffull;
@@ -147,6 +148,10 @@ SweepFn pick_sweep() {
   return sweep_portable<Z>;
 }
 
+// Per-thread scratch that is written in hot loops starts on a cache line of its own.
+template <class T>
+using Aligned = std::vector<T, tbb::cache_aligned_allocator<T>>;
+
 const SweepFn sweep_3d = pick_sweep<true>();
 const SweepFn sweep_2d = pick_sweep<false>();
 
@@ -192,11 +197,20 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
   const Box box = tbb::parallel_reduce(
       tbb::blocked_range<int32_t>(0, n, 8192), Box{},
       [&](const tbb::blocked_range<int32_t>& r, Box b) {
-        for (int a = 0; a < dims; ++a)
-          for (int32_t i = r.begin(); i < r.end(); ++i) {
-            b.lo[a] = std::min(b.lo[a], x[a][i]);
-            b.hi[a] = std::max(b.hi[a], x[a][i]);
-          }
+        // Four independent lanes per bound: one min chain per axis waits on each compare's latency.
+        for (int a = 0; a < dims; ++a) {
+          const double* xa = x[a];
+          double lo[4] = {b.lo[a], b.lo[a], b.lo[a], b.lo[a]}, hi[4] = {b.hi[a], b.hi[a], b.hi[a], b.hi[a]};
+          int32_t i = r.begin();
+          for (; i + 4 <= r.end(); i += 4)
+            for (int l = 0; l < 4; ++l) {
+              lo[l] = xa[i + l] < lo[l] ? xa[i + l] : lo[l];
+              hi[l] = xa[i + l] > hi[l] ? xa[i + l] : hi[l];
+            }
+          for (; i < r.end(); ++i) lo[0] = std::min(lo[0], xa[i]), hi[0] = std::max(hi[0], xa[i]);
+          b.lo[a] = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
+          b.hi[a] = std::max(std::max(hi[0], hi[1]), std::max(hi[2], hi[3]));
+        }
         return b;
       },
       [dims](Box a, const Box& b) {
@@ -238,7 +252,8 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
         if (np > 0) k = ((k % np) + np) % np;
         c[a] = uint64_t(std::clamp<int64_t>(k, 0, extent_[size_t(a)] - 1));
       }
-      keys_[size_t(i)] = dims == 3 ? morton3(c[0], c[1], c[2]) : morton2(c[0], c[1]);
+      keys_[size_t(i)] = dims == 3 ? spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2)
+                                   : spread2(c[0]) | (spread2(c[1]) << 1);
     }
   });
 }
@@ -406,12 +421,14 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
 
   // Per-thread candidate buffers: the cell's candidates gathered once into contiguous arrays (periodic shifts
   // applied), so each particle's distance loop is a vectorisable sweep.
+  // Cache-line aligned (Aligned): a thread's small arrays (hits is a word or two, rewritten every particle) must
+  // not share a line with another thread's, or both stall on every write.
   struct Candidates {
-    std::vector<double> x, y, z;  // padded with far-away entries to whole words of 64 candidates
-    std::vector<int32_t> j, out;
-    std::vector<uint64_t> hits;  // one bit per candidate
-    std::vector<double> fx, fy, fz;  // the candidates of the sets a masked row allows (same padding)
-    std::vector<int32_t> fj;
+    Aligned<double> x, y, z;  // padded with far-away entries to whole words of 64 candidates
+    Aligned<int32_t> j, out;
+    Aligned<uint64_t> hits;  // one bit per candidate
+    Aligned<double> fx, fy, fz;  // the candidates of the sets a masked row allows (same padding)
+    Aligned<int32_t> fj;
     void reserve(size_t n) {
       const size_t padded = (n + 63) / 64 * 64;
       if (x.size() >= padded) return;
@@ -536,10 +553,13 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
   const size_t blocks = (cells + block - 1) / block;
   auto sweep_blocks = [&](std::vector<ListSink>& sinks) {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
+      Candidates& tmp = candidates.local();
       for (size_t b = r.begin(); b < r.end(); ++b) {
-        Candidates& tmp = candidates.local();
+        // A local sink: neighbouring blocks' sinks share cache lines, and each list's append updates its size.
+        ListSink sink = sinks[b];
         const size_t c1 = std::min(cells, (b + 1) * block);
-        for (size_t ci = b * block; ci < c1; ++ci) visit_cell(ci, sinks[b], tmp);
+        for (size_t ci = b * block; ci < c1; ++ci) visit_cell(ci, sink, tmp);
+        sinks[b] = sink;
       }
     });
   };

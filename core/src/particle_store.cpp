@@ -20,7 +20,9 @@ const char* to_string(ChannelType t) {
 }
 
 namespace {
-constexpr int64_t parallel_grain = 4096;
+// A chunk of at least this many elements: a parallel_for costs a few µs of hand-over on 2 cores, which a 6,000-particle
+// store's per-component gathers (a few µs each) do not repay.
+constexpr int64_t parallel_grain = 16384;
 
 template <class T>
 void fill_default(std::vector<T>& v, int64_t old_elements, int64_t new_elements, uint32_t components,
@@ -102,9 +104,20 @@ void Channel::resize_ragged(std::span<const int32_t> counts) {
 }
 
 namespace {
+// f over [0, n) in chunks of at least `grain`; inline when one chunk holds it all, since even an unsplit
+// parallel_for enters the arena and wakes the workers.
+template <class F>
+void for_chunks(int64_t n, int64_t grain, const F& f) {
+  if (n <= grain) {
+    f(tbb::blocked_range<int64_t>(0, n, grain));
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, grain), f);
+}
+
 template <class T>
 void parallel_copy(const T* from, int64_t n, T* to) {
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, parallel_grain), [&](const tbb::blocked_range<int64_t>& r) {
+  for_chunks(n, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
     std::copy(from + r.begin(), from + r.end(), to + r.begin());
   });
 }
@@ -117,7 +130,7 @@ void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_ol
   T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
     T* column = v.data() + c * n;
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, parallel_grain), [&](const tbb::blocked_range<int64_t>& r) {
+    for_chunks(n, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
       for (int64_t i = r.begin(); i < r.end(); ++i) tmp[i] = column[new_to_old[size_t(i)]];
     });
     parallel_copy(tmp, n, column);
@@ -133,14 +146,12 @@ void Channel::permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_
   T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
     T* column = v.data() + c * n;
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, particles, parallel_grain / 8),
-                      [&](const tbb::blocked_range<int64_t>& r) {
-                        for (int64_t i = r.begin(); i < r.end(); ++i) {
-                          const int32_t o = new_to_old[size_t(i)];
-                          std::copy(column + offsets_[size_t(o)], column + offsets_[size_t(o) + 1],
-                                    tmp + new_offsets[size_t(i)]);
-                        }
-                      });
+    for_chunks(particles, parallel_grain / 8, [&](const tbb::blocked_range<int64_t>& r) {
+      for (int64_t i = r.begin(); i < r.end(); ++i) {
+        const int32_t o = new_to_old[size_t(i)];
+        std::copy(column + offsets_[size_t(o)], column + offsets_[size_t(o) + 1], tmp + new_offsets[size_t(i)]);
+      }
+    });
     parallel_copy(tmp, n, column);
   }
 }
@@ -149,7 +160,7 @@ void Channel::remap_indices(std::span<const int32_t> old_to_new) {
   int32_t* p = ints_.data();
   const int64_t total = int64_t(ints_.size());
   const int64_t limit = int64_t(old_to_new.size());
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, total, parallel_grain), [&](const tbb::blocked_range<int64_t>& r) {
+  for_chunks(total, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
     for (int64_t e = r.begin(); e < r.end(); ++e)
       if (p[e] >= 0 && p[e] < limit) p[e] = old_to_new[size_t(p[e])];
   });
