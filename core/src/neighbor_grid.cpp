@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #if defined(__x86_64__) || defined(__SSE2__)
 #include <immintrin.h>
 #endif
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/cache_aligned_allocator.h>
@@ -60,100 +62,136 @@ constexpr int radix_bits = 11;
 
 namespace {
 
-// The distance sweep, in the widest vector form the CPU has (picked once at load time; the core is built for
-// baseline x86-64). Each sets bit e of hits[e / 64] when candidate e lies closer than sqrt(h2) to (xi, yi, zi);
-// the arrays hold words * 64 entries, padding at 1e300 (never a hit). Z = false (2D) carries no z lane.
-using SweepFn = void (*)(double, double, double, double, const double*, const double*, const double*, int32_t,
-                         uint64_t*);
+// One row's list, in the widest vector form the CPU has (picked once at load time; the core is built for baseline
+// x86-64): writes to out, in candidate order, cj[e] for every candidate e closer than sqrt(h2) to (xi, yi, zi)
+// whose index is not `self`, and returns how many. The arrays hold `padded` entries (a multiple of 8), padding at
+// 1e300 (never a hit); out has room for padded + 8. Z = false (2D) carries no z lane. Distances are computed as
+// in the scalar form, so every form lists the same neighbors in the same order.
+using ListRowFn = int32_t (*)(double, double, double, double, const double*, const double*, const double*,
+                              const int32_t*, int32_t, int32_t, int32_t*);
+
+// The hits of one group of 8 candidates (bit l: candidate base + l), scalar tail of the SSE2 and AVX2 forms.
+inline int32_t emit_hits(uint32_t bits, const int32_t* cj, int32_t self, int32_t* out, int32_t k) {
+  for (; bits; bits &= bits - 1) {
+    const int32_t j = cj[__builtin_ctz(bits)];
+    out[k] = j;
+    k += j != self;
+  }
+  return k;
+}
 
 template <bool Z>
-void sweep_portable(double xi, double yi, double zi, double h2, const double* cx, const double* cy, const double* cz,
-                    int32_t words, uint64_t* hits) {
-  for (int32_t w = 0; w < words; ++w) {
-    uint64_t bits = 0;
-    const int32_t base = w * 64;
+int32_t list_row_portable(double xi, double yi, double zi, double h2, const double* cx, const double* cy,
+                          const double* cz, const int32_t* cj, int32_t padded, int32_t self, int32_t* out) {
+  int32_t k = 0;
+  for (int32_t base = 0; base < padded; base += 8) {
+    uint32_t bits = 0;
 #if defined(__SSE2__)
     const __m128d vx = _mm_set1_pd(xi), vy = _mm_set1_pd(yi), vz = _mm_set1_pd(zi), vh = _mm_set1_pd(h2);
-    for (int k = 0; k < 64; k += 2) {
-      const __m128d dx = _mm_sub_pd(vx, _mm_loadu_pd(cx + base + k));
-      const __m128d dy = _mm_sub_pd(vy, _mm_loadu_pd(cy + base + k));
+    for (int l = 0; l < 8; l += 2) {
+      const __m128d dx = _mm_sub_pd(vx, _mm_loadu_pd(cx + base + l));
+      const __m128d dy = _mm_sub_pd(vy, _mm_loadu_pd(cy + base + l));
       __m128d d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
       if constexpr (Z) {
-        const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(cz + base + k));
+        const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(cz + base + l));
         d2 = _mm_add_pd(d2, _mm_mul_pd(dz, dz));
       }
-      bits |= uint64_t(_mm_movemask_pd(_mm_cmplt_pd(d2, vh))) << k;
+      bits |= uint32_t(_mm_movemask_pd(_mm_cmplt_pd(d2, vh))) << l;
     }
 #else
-    for (int k = 0; k < 64; ++k) {
-      const double dx = xi - cx[base + k], dy = yi - cy[base + k], dz = Z ? zi - cz[base + k] : 0.0;
-      bits |= uint64_t(dx * dx + dy * dy + dz * dz < h2) << k;
+    for (int l = 0; l < 8; ++l) {
+      const double dx = xi - cx[base + l], dy = yi - cy[base + l], dz = Z ? zi - cz[base + l] : 0.0;
+      bits |= uint32_t(dx * dx + dy * dy + dz * dz < h2) << l;
     }
 #endif
-    hits[w] = bits;
+    k = emit_hits(bits, cj + base, self, out, k);
   }
+  return k;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 template <bool Z>
-[[gnu::target("avx2")]] void sweep_avx2(double xi, double yi, double zi, double h2, const double* cx,
-                                        const double* cy, const double* cz, int32_t words, uint64_t* hits) {
+[[gnu::target("avx2")]] int32_t list_row_avx2(double xi, double yi, double zi, double h2, const double* cx,
+                                              const double* cy, const double* cz, const int32_t* cj, int32_t padded,
+                                              int32_t self, int32_t* out) {
   const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi), vh = _mm256_set1_pd(h2);
-  for (int32_t w = 0; w < words; ++w) {
-    uint64_t bits = 0;
-    const int32_t base = w * 64;
-    for (int k = 0; k < 64; k += 4) {
-      const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(cx + base + k));
-      const __m256d dy = _mm256_sub_pd(vy, _mm256_loadu_pd(cy + base + k));
+  int32_t k = 0;
+  for (int32_t base = 0; base < padded; base += 8) {
+    uint32_t bits = 0;
+    for (int l = 0; l < 8; l += 4) {
+      const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(cx + base + l));
+      const __m256d dy = _mm256_sub_pd(vy, _mm256_loadu_pd(cy + base + l));
       __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
       if constexpr (Z) {
-        const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(cz + base + k));
+        const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(cz + base + l));
         d2 = _mm256_add_pd(d2, _mm256_mul_pd(dz, dz));
       }
-      bits |= uint64_t(_mm256_movemask_pd(_mm256_cmp_pd(d2, vh, _CMP_LT_OQ))) << k;
+      bits |= uint32_t(_mm256_movemask_pd(_mm256_cmp_pd(d2, vh, _CMP_LT_OQ))) << l;
     }
-    hits[w] = bits;
+    k = emit_hits(bits, cj + base, self, out, k);
   }
+  return k;
 }
 
+// Compacts each group's hits with a register compress and one full store (the memory form of vpcompressd is
+// microcoded on some AMD cores); the store's 8 lanes may pass the list's end, which out's slack holds.
 template <bool Z>
-[[gnu::target("avx512f")]] void sweep_avx512(double xi, double yi, double zi, double h2, const double* cx,
-                                             const double* cy, const double* cz, int32_t words, uint64_t* hits) {
+[[gnu::target("avx512f,avx512vl")]] int32_t list_row_avx512(double xi, double yi, double zi, double h2,
+                                                            const double* cx, const double* cy, const double* cz,
+                                                            const int32_t* cj, int32_t padded, int32_t self,
+                                                            int32_t* out) {
   const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi), vh = _mm512_set1_pd(h2);
-  for (int32_t w = 0; w < words; ++w) {
-    uint64_t bits = 0;
-    const int32_t base = w * 64;
-    for (int k = 0; k < 64; k += 8) {
-      const __m512d dx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + base + k));
-      const __m512d dy = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + base + k));
-      __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-      if constexpr (Z) {
-        const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + base + k));
-        d2 = _mm512_add_pd(d2, _mm512_mul_pd(dz, dz));
-      }
-      bits |= uint64_t(_mm512_cmp_pd_mask(d2, vh, _CMP_LT_OQ)) << k;
+  const __m256i vself = _mm256_set1_epi32(self);
+  int32_t k = 0;
+  for (int32_t base = 0; base < padded; base += 8) {
+    const __m512d dx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + base));
+    const __m512d dy = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + base));
+    __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    if constexpr (Z) {
+      const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + base));
+      d2 = _mm512_add_pd(d2, _mm512_mul_pd(dz, dz));
     }
-    hits[w] = bits;
+    const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj + base));
+    const __mmask8 m = _mm512_cmp_pd_mask(d2, vh, _CMP_LT_OQ) & _mm256_cmpneq_epi32_mask(j8, vself);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k), _mm256_maskz_compress_epi32(m, j8));
+    k += __builtin_popcount(uint32_t(m));
   }
+  return k;
 }
 #endif
 
+// The environment variable USPH_SIMD=avx2 or sse2 caps the form, so the tests can run every form the CPU has.
 template <bool Z>
-SweepFn pick_sweep() {
+ListRowFn pick_list_row() {
 #if defined(__x86_64__) && defined(__GNUC__)
+  const char* cap = std::getenv("USPH_SIMD");
+  const std::string limit = cap ? cap : "";
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return sweep_avx512<Z>;
-  if (__builtin_cpu_supports("avx2")) return sweep_avx2<Z>;
+  if ((limit.empty() || limit == "avx512") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
+    return list_row_avx512<Z>;
+  if (limit != "sse2" && __builtin_cpu_supports("avx2")) return list_row_avx2<Z>;
 #endif
-  return sweep_portable<Z>;
+  return list_row_portable<Z>;
 }
 
 // Per-thread scratch that is written in hot loops starts on a cache line of its own.
 template <class T>
 using Aligned = std::vector<T, tbb::cache_aligned_allocator<T>>;
 
-const SweepFn sweep_3d = pick_sweep<true>();
-const SweepFn sweep_2d = pick_sweep<false>();
+const ListRowFn list_row_3d = pick_list_row<true>();
+const ListRowFn list_row_2d = pick_list_row<false>();
+
+const char* list_row_form() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (list_row_3d == list_row_avx512<true>) return "avx512";
+  if (list_row_3d == list_row_avx2<true>) return "avx2";
+#endif
+#if defined(__SSE2__)
+  return "sse2";
+#else
+  return "scalar";
+#endif
+}
 
 }  // namespace
 
@@ -181,6 +219,7 @@ NeighborGrid::NeighborGrid(GridSettings settings) : settings_(settings) {
                                     std::to_string(L) + " m holds fewer than 3 cells of the support radius " +
                                     std::to_string(settings_.support) + " m; make the period at least 3 H long");
       periodic_cells_[size_t(a)] = n;
+      periodic_ = true;
       cell_[size_t(a)] = L / double(n);
     }
   }
@@ -257,6 +296,8 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
     }
   });
 }
+
+const char* NeighborGrid::list_form() { return list_row_form(); }
 
 int64_t NeighborGrid::max_cells(int dimensions) { return dimensions == 3 ? max_cells_3d : max_cells_2d; }
 
@@ -341,21 +382,51 @@ void NeighborGrid::find_cells() {
   // A dense table from linear cell coordinates to occupied cells, when the bounding box is not much larger than
   // the particle count; otherwise neighbor cells are found by binary search over the sorted keys.
   const int64_t total = extent_[0] * extent_[1] * extent_[2];
+  const bool had_table = use_table_ && cell_table_.size() == size_t(total);
   use_table_ = total <= 8 * int64_t(n) + 65536;
   if (!use_table_) return;
-  cell_table_.assign(size_t(total), -1);
+  // Only the entries the last build set need clearing when the table keeps its size (a 3D tank's table is a few
+  // MB, its occupied cells a tenth of it).
+  if (had_table)
+    for (const int64_t l : cell_linear_) cell_table_[size_t(l)] = -1;
+  else
+    cell_table_.assign(size_t(total), -1);
   const int dims = settings_.dimensions;
+  cell_linear_.resize(cell_keys_.size());
+  interior_ = !periodic_;
   for (size_t ci = 0; ci < cell_keys_.size(); ++ci) {
     uint64_t c[3] = {0, 0, 0};
     if (dims == 3)
       morton_decode3(cell_keys_[ci], c[0], c[1], c[2]);
     else
       morton_decode2(cell_keys_[ci], c[0], c[1]);
-    cell_table_[size_t(int64_t(c[0]) + extent_[0] * (int64_t(c[1]) + extent_[1] * int64_t(c[2])))] = int32_t(ci);
+    // The margin cell is there by construction; rounding in x - origin could still put the lowest particle in it.
+    for (int a = 0; a < dims; ++a)
+      if (c[a] < 1 || int64_t(c[a]) > extent_[size_t(a)] - 2) interior_ = false;
+    const int64_t l = int64_t(c[0]) + extent_[0] * (int64_t(c[1]) + extent_[1] * int64_t(c[2]));
+    cell_linear_[ci] = l;
+    cell_table_[size_t(l)] = int32_t(ci);
   }
+  // The table offsets of the neighbor cells within reach 1, in gather_ranges' order (z, then y, then x).
+  table_offsets_.clear();
+  const int zr = dims == 3 ? 1 : 0;
+  for (int dz = -zr; dz <= zr; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) table_offsets_.push_back(dx + extent_[0] * (dy + extent_[1] * dz));
 }
 
 int NeighborGrid::gather_ranges(size_t cell, CellRange* out, int reach) const {
+  // When every occupied cell lies at least one cell inside the table (no periodic axis; find_cells checks), its
+  // neighbors are fixed offsets from it: no decoding and no bounds checks.
+  if (reach == 1 && use_table_ && interior_) {
+    const int32_t* table = cell_table_.data() + cell_linear_[cell];
+    int count = 0;
+    for (const int64_t off : table_offsets_) {
+      const int32_t f = table[off];
+      if (f >= 0) out[count++] = CellRange{cell_start_[size_t(f)], cell_start_[size_t(f) + 1], {0.0, 0.0, 0.0}};
+    }
+    return count;
+  }
   const int dims = settings_.dimensions;
   uint64_t c[3] = {0, 0, 0};
   if (dims == 3)
@@ -417,29 +488,38 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
   const uint8_t* allow = mask.data();
   counts_.assign(size_t(n) + 1, 0);
   const bool three_d = settings_.dimensions == 3;
-  const SweepFn sweep = three_d ? sweep_3d : sweep_2d;
+  const ListRowFn list_row = three_d ? list_row_3d : list_row_2d;
 
   // Per-thread candidate buffers: the cell's candidates gathered once into contiguous arrays (periodic shifts
-  // applied), so each particle's distance loop is a vectorisable sweep.
-  // Cache-line aligned (Aligned): a thread's small arrays (hits is a word or two, rewritten every particle) must
-  // not share a line with another thread's, or both stall on every write.
+  // applied), so each particle's list is one vector pass. Cache-line aligned (Aligned): a thread's small arrays,
+  // rewritten every particle, must not share a line with another thread's, or both stall on every write (a
+  // one-word array did: 2D lists took 2.5 times as long on 2 threads as on 1).
   struct Candidates {
-    Aligned<double> x, y, z;  // padded with far-away entries to whole words of 64 candidates
-    Aligned<int32_t> j, out;
-    Aligned<uint64_t> hits;  // one bit per candidate
+    Aligned<double> x, y, z;  // padded with far-away entries to whole groups of 8 candidates
+    Aligned<int32_t> j, out;  // out: a list that does not fit its sink's region (8 entries of slack)
     Aligned<double> fx, fy, fz;  // the candidates of the sets a masked row allows (same padding)
     Aligned<int32_t> fj;
     void reserve(size_t n) {
-      const size_t padded = (n + 63) / 64 * 64;
+      const size_t padded = (n + 7) / 8 * 8;
       if (x.size() >= padded) return;
-      x.resize(padded), y.resize(padded), z.resize(padded), j.resize(padded), out.resize(padded);
+      x.resize(padded), y.resize(padded), z.resize(padded), j.resize(padded), out.resize(padded + 8);
       fx.resize(padded), fy.resize(padded), fz.resize(padded), fj.resize(padded);
-      hits.resize(padded / 64);
     }
   };
   tbb::enumerable_thread_specific<Candidates> candidates;
-  // Lists the neighbors of every particle of cell ci into buf. Hits are compacted branch-free (write every
-  // candidate, advance only on a hit), since most candidates are rejected unpredictably.
+  // One row's list, straight into the sink's region when it has room for every candidate (and the vector store's
+  // slack), else through the scratch list.
+  auto list_into = [&](ListSink& buf, Candidates& cand, int32_t i, const double* cx, const double* cy,
+                       const double* cz, const int32_t* cj, int32_t padded) {
+    int32_t* to = buf.room(int64_t(padded) + 8);
+    const int32_t k = list_row(x[0][i], x[1][i], x[2][i], h2, cx, cy, cz, cj, padded, i, to ? to : cand.out.data());
+    counts_[size_t(i) + 1] = k;
+    if (to)
+      buf.size += k;
+    else
+      buf.append(cand.out.data(), k);
+  };
+  // Lists the neighbors of every particle of cell ci into buf.
   auto visit_cell = [&](size_t ci, ListSink& buf, Candidates& cand) {
     // Cells holding only particles without lists (boundaries) need no neighbor lookup at all; a cell whose lists
     // all belong to one masked set (a wall listed against the fluid: ABI 1.5 boundary_lists) gathers only the
@@ -461,7 +541,7 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     cand.reserve(size_t(total));
     int32_t filtered_for = -1, ftotal = 0;
     auto pad_filtered = [&] {
-      for (int32_t e = ftotal; e < (ftotal + 63) / 64 * 64; ++e) cand.fx[size_t(e)] = cand.fy[size_t(e)] = cand.fz[size_t(e)] = 1e300;
+      for (int32_t e = ftotal; e < (ftotal + 7) / 8 * 8; ++e) cand.fx[size_t(e)] = cand.fy[size_t(e)] = cand.fz[size_t(e)] = 1e300;
     };
     if (!mixed) {
       const uint8_t* allow_row = allow + size_t(only_masked) * size_t(sets);
@@ -495,10 +575,8 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     const double* cy = cand.y.data();
     const double* cz = cand.z.data();
     const int32_t* cj = cand.j.data();
-    int32_t* out = cand.out.data();
-    uint64_t* hits = cand.hits.data();
-    const int32_t words = (total + 63) / 64;
-    for (int32_t e = total; e < words * 64; ++e) cand.x[size_t(e)] = cand.y[size_t(e)] = cand.z[size_t(e)] = 1e300;
+    const int32_t padded = (total + 7) / 8 * 8;
+    for (int32_t e = total; e < padded; ++e) cand.x[size_t(e)] = cand.y[size_t(e)] = cand.z[size_t(e)] = 1e300;
     // A masked row (interacts_with, or a wall listed only against fluid sets) sweeps only the candidates its set may
     // pair with, filtered once per cell and set.
     auto filter_for = [&](int32_t si) {
@@ -519,31 +597,10 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
       if (!mask.row_active(si)) continue;
       if (!row_all[size_t(si)]) {
         filter_for(si);
-        int32_t k = 0;
-        if (ftotal > 0) {
-          const int32_t fwords = (ftotal + 63) / 64;
-          sweep(x[0][i], x[1][i], x[2][i], h2, cand.fx.data(), cand.fy.data(), cand.fz.data(), fwords, hits);
-          for (int32_t w = 0; w < fwords; ++w)
-            for (uint64_t m = hits[w]; m; m &= m - 1) {
-              const int32_t j = cand.fj[size_t(w * 64 + __builtin_ctzll(m))];
-              if (j != i) out[k++] = j;
-            }
-        }
-        counts_[size_t(i) + 1] = k;
-        buf.append(out, k);
+        list_into(buf, cand, i, cand.fx.data(), cand.fy.data(), cand.fz.data(), cand.fj.data(), (ftotal + 7) / 8 * 8);
         continue;
       }
-      sweep(x[0][i], x[1][i], x[2][i], h2, cx, cy, cz, words, hits);
-      // Visit only the hits (about 1 candidate in 8), word by word.
-      int32_t k = 0;
-      for (int32_t w = 0; w < words; ++w)
-        for (uint64_t m = hits[w]; m; m &= m - 1) {
-          const int32_t e = w * 64 + __builtin_ctzll(m);
-          const int32_t j = cj[e];
-          if (j != i) out[k++] = j;
-        }
-      counts_[size_t(i) + 1] = k;
-      buf.append(out, k);
+      list_into(buf, cand, i, cx, cy, cz, cj, padded);
     }
   };
   // Each fixed block of cells (a contiguous particle range) lists straight into its own region of neighbors_
@@ -596,12 +653,11 @@ void NeighborGrid::build_wide(const double* const x[3], const int32_t* set_index
     for (int b = 0; b < sets; ++b)
       if (mask.row_active(a) && mask.allowed(a, b)) column[size_t(b)] = 1;
   const bool three_d = dims == 3;
-  const SweepFn sweep = three_d ? sweep_3d : sweep_2d;
+  const ListRowFn list_row = three_d ? list_row_3d : list_row_2d;
   struct Scratch {
     std::vector<CellRange> ranges;
-    std::vector<double> x, y, z;
-    std::vector<int32_t> j;
-    std::vector<uint64_t> hits;
+    Aligned<double> x, y, z;
+    Aligned<int32_t> j, out;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, cells, 16), [&](const tbb::blocked_range<size_t>& r) {
@@ -626,19 +682,17 @@ void NeighborGrid::build_wide(const double* const x[3], const int32_t* set_index
             sc.z.push_back(three_d ? x[2][j] + cr.shift[2] : 0.0), sc.j.push_back(j);
           }
       }
-      const int32_t total = int32_t(sc.j.size()), words = (total + 63) / 64;
-      sc.x.resize(size_t(words) * 64, 1e300), sc.y.resize(size_t(words) * 64, 1e300), sc.z.resize(size_t(words) * 64, 1e300);
-      sc.hits.resize(size_t(words));
+      const int32_t total = int32_t(sc.j.size()), padded = (total + 7) / 8 * 8;
+      sc.x.resize(size_t(padded), 1e300), sc.y.resize(size_t(padded), 1e300), sc.z.resize(size_t(padded), 1e300);
+      sc.j.resize(size_t(padded), -1), sc.out.resize(size_t(padded) + 8);
       for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
         const int32_t si = set_index[i];
         if (!mask.row_active(si)) continue;
         const size_t before = buf.size();
-        sweep(x[0][i], x[1][i], x[2][i], r2, sc.x.data(), sc.y.data(), sc.z.data(), words, sc.hits.data());
-        for (int32_t w = 0; w < words; ++w)
-          for (uint64_t m = sc.hits[size_t(w)]; m; m &= m - 1) {
-            const int32_t j = sc.j[size_t(w * 64 + __builtin_ctzll(m))];
-            if (j != i && mask.allowed(si, set_index[j])) buf.push_back(j);
-          }
+        const int32_t k =
+            list_row(x[0][i], x[1][i], x[2][i], r2, sc.x.data(), sc.y.data(), sc.z.data(), sc.j.data(), padded, i, sc.out.data());
+        for (int32_t q = 0; q < k; ++q)
+          if (mask.allowed(si, set_index[sc.out[size_t(q)]])) buf.push_back(sc.out[size_t(q)]);
         counts[size_t(i) + 1] = int32_t(buf.size() - before);
       }
     }

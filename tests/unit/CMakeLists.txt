@@ -1,6 +1,11 @@
 usph_add_gtest(test_kernels LABEL unit SOURCES test_kernels.cpp LIBS usph_core)
 usph_add_gtest(test_particle_store LABEL unit SOURCES test_particle_store.cpp LIBS usph_core)
 usph_add_gtest(test_neighbor_grid LABEL unit SOURCES test_neighbor_grid.cpp LIBS usph_core)
+# The list build's narrower vector forms, which a wider CPU never picks by itself.
+foreach(cap avx2 sse2)
+  add_test(NAME NeighborGrid.UnderSimdCap_${cap} COMMAND test_neighbor_grid --gtest_filter=NeighborGrid.*Brute*:NeighborGrid.ListForm*:NeighborGrid.ListsEqual*)
+  set_tests_properties(NeighborGrid.UnderSimdCap_${cap} PROPERTIES ENVIRONMENT USPH_SIMD=${cap} LABELS unit)
+endforeach()
 usph_add_gtest(test_scheduler LABEL unit SOURCES test_scheduler.cpp LIBS usph_core)
 usph_add_gtest(test_integrator LABEL unit SOURCES test_integrator.cpp LIBS usph_core)
 usph_add_gtest(test_timeline LABEL unit SOURCES test_timeline.cpp LIBS usph_core)

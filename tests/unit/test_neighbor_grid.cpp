@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -157,6 +158,28 @@ TEST(NeighborGrid, RejectsPeriodShorterThanThreeCells) {
     EXPECT_STREQ(e.what(), "periodic axis x of length 1.000000 m holds fewer than 3 cells of the support radius "
                            "0.400000 m; make the period at least 3 H long");
   }
+}
+
+// ctest runs this file once more under USPH_SIMD=avx2 and once under sse2, so the brute-force comparisons above
+// check every vector form of the list build this CPU has.
+TEST(NeighborGrid, ListFormFollowsTheSimdCap) {
+  const char* cap = std::getenv("USPH_SIMD");
+  const std::string form = NeighborGrid::list_form();
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  const std::string cap_text = cap ? cap : "";
+  if (cap_text == "sse2")
+    EXPECT_EQ(form, "sse2");
+  else if (cap_text == "avx2")
+    EXPECT_EQ(form, avx2 ? "avx2" : "sse2");
+  else
+    EXPECT_EQ(form, avx512 ? "avx512" : avx2 ? "avx2" : "sse2");
+#else
+  (void)cap;
+  EXPECT_FALSE(form.empty());
+#endif
 }
 
 TEST(NeighborGrid, MortonRoundTrips) {

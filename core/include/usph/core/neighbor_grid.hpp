@@ -79,6 +79,9 @@ class NeighborGrid {
     bool buffered = false;
   };
   const ListBuildStats& last_list_build() const { return last_build_; }
+  // The vector form the list build runs ("avx512", "avx2" or "sse2"): the widest the CPU has, picked at load
+  // time, capped by the environment variable USPH_SIMD (avx2 or sse2). Every form lists the same neighbors.
+  static const char* list_form();
   // Cells a Morton key addresses along one non-periodic axis (2^21 in 3D, 2^31 in 2D), margins included.
   static int64_t max_cells(int dimensions);
   // Cell edge per axis (>= H; periodic axes divide their period evenly).
@@ -108,6 +111,10 @@ class NeighborGrid {
   std::vector<int32_t> cell_start_;   // cell_keys_.size() + 1 particle offsets
   std::vector<int32_t> cell_table_;   // linear cell coordinate -> occupied cell index, or -1
   bool use_table_ = false;
+  bool periodic_ = false;              // any periodic axis
+  bool interior_ = false;              // no periodic axis, and every occupied cell has all its neighbors in the table
+  std::vector<int64_t> cell_linear_;   // occupied cell -> its linear table coordinate (when use_table_)
+  std::vector<int64_t> table_offsets_; // linear offsets of the reach-1 neighbor cells, in gather_ranges' order
   std::vector<int32_t> offsets_, neighbors_;
   std::vector<int32_t> counts_;
   ListBuildStats last_build_;
@@ -119,6 +126,9 @@ class NeighborGrid {
     std::vector<int32_t>* spill = nullptr;
     int64_t size = 0;
     bool overflowed = false;
+    // Where a list of at most `most` entries may be written in place (size then grows by what was written), or
+    // nullptr when the region cannot hold it.
+    int32_t* room(int64_t most) const { return !overflowed && size + most <= capacity ? region + size : nullptr; }
     void append(const int32_t* p, int32_t k) {
       if (!overflowed && size + k <= capacity) {
         std::copy(p, p + k, region + size);
