@@ -174,6 +174,52 @@ ListRowFn pick_list_row() {
   return list_row_portable<Z>;
 }
 
+// The cell keys of particles [begin, end) when no axis is periodic: the same operations as the general loop in
+// compute_keys, without its per-axis periodic branches. Compiled a second time for SSE4.1, where floor() is one
+// round instruction (baseline x86-64 has none), and picked at load time like the list forms (not target_clones: an
+// ifunc resolver in the statically linked core runs before ThreadSanitizer's runtime and crashes it). GCC 12 does
+// not vectorize it: int64_t(floor(v)) becomes lfloor.
+using OpenKeysFn = void (*)(const double* const*, int, const double*, const double*, const int64_t*, int32_t, int32_t,
+                            uint64_t*);
+template <int D>
+[[gnu::always_inline]] inline void open_keys_d(const double* const x[3], const double* origin, const double* cell,
+                                                const int64_t* top, int32_t begin, int32_t end, uint64_t* keys) {
+  for (int32_t i = begin; i < end; ++i) {
+    uint64_t key = 0;
+    for (int a = 0; a < D; ++a) {
+      const int64_t k = int64_t(std::floor((x[a][i] - origin[a]) / cell[a]));
+      const uint64_t c = uint64_t(k < 0 ? 0 : k > top[a] ? top[a] : k);
+      key |= (D == 3 ? spread3(c) : spread2(c)) << a;
+    }
+    keys[i] = key;
+  }
+}
+void open_keys_portable(const double* const x[3], int dims, const double* origin, const double* cell,
+                        const int64_t* top, int32_t begin, int32_t end, uint64_t* keys) {
+  if (dims == 3)
+    open_keys_d<3>(x, origin, cell, top, begin, end, keys);
+  else
+    open_keys_d<2>(x, origin, cell, top, begin, end, keys);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+[[gnu::target("sse4.1")]] void open_keys_sse41(const double* const x[3], int dims, const double* origin,
+                                               const double* cell, const int64_t* top, int32_t begin, int32_t end,
+                                               uint64_t* keys) {
+  if (dims == 3)
+    open_keys_d<3>(x, origin, cell, top, begin, end, keys);
+  else
+    open_keys_d<2>(x, origin, cell, top, begin, end, keys);
+}
+#endif
+OpenKeysFn pick_open_keys() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("sse4.1")) return open_keys_sse41;
+#endif
+  return open_keys_portable;
+}
+const OpenKeysFn open_keys = pick_open_keys();
+
 // Per-thread scratch that is written in hot loops starts on a cache line of its own.
 template <class T>
 using Aligned = std::vector<T, tbb::cache_aligned_allocator<T>>;
@@ -282,6 +328,13 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
     extent_[size_t(a)] = int64_t(span) + 2;
   }
   keys_.resize(size_t(n));
+  if (!periodic_) {
+    const int64_t top[3] = {extent_[0] - 1, extent_[1] - 1, extent_[2] - 1};
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
+      open_keys(x, dims, origin_.data(), cell_.data(), top, r.begin(), r.end(), keys_.data());
+    });
+    return;
+  }
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
     for (int32_t i = r.begin(); i < r.end(); ++i) {
       uint64_t c[3] = {0, 0, 0};
@@ -370,15 +423,22 @@ void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t
 }
 
 void NeighborGrid::find_cells() {
-  cell_keys_.clear();
-  cell_start_.clear();
   const size_t n = sorted_keys_.size();
-  for (size_t i = 0; i < n; ++i)
-    if (i == 0 || sorted_keys_[i] != sorted_keys_[i - 1]) {
-      cell_keys_.push_back(sorted_keys_[i]);
-      cell_start_.push_back(int32_t(i));
-    }
-  cell_start_.push_back(int32_t(n));
+  // Counted first, then filled branch-free (every key is written; the cell index advances where the key changes,
+  // which with a few particles a cell no branch predicts); one spare entry takes the writes past the last start.
+  size_t cells = n > 0 ? 1 : 0;
+  for (size_t i = 1; i < n; ++i) cells += sorted_keys_[i] != sorted_keys_[i - 1] ? 1 : 0;
+  cell_keys_.resize(cells + 1);
+  cell_start_.resize(cells + 1);
+  size_t c = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t k = sorted_keys_[i];
+    cell_keys_[c] = k;
+    cell_start_[c] = int32_t(i);
+    c += (i == 0 || k != sorted_keys_[i - 1]) ? 1 : 0;
+  }
+  cell_keys_.resize(cells);
+  cell_start_[cells] = int32_t(n);
   // A dense table from linear cell coordinates to occupied cells, when the bounding box is not much larger than
   // the particle count; otherwise neighbor cells are found by binary search over the sorted keys.
   const int64_t total = extent_[0] * extent_[1] * extent_[2];

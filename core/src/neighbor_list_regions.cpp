@@ -62,13 +62,16 @@ void NeighborGrid::close_up(const std::vector<ListSink>& sinks, const std::vecto
                             int32_t n) {
   const size_t blocks = sinks.size();
   offsets_.resize(size_t(n) + 1);
+  // The sum is checked once: the regions it came from were reserved below 2^31 entries, and a list holds at
+  // most its cell's candidates, so it cannot wrap past int64 before the check.
+  int64_t sum = 0;
   offsets_[0] = 0;
   for (int32_t i = 0; i < n; ++i) {
-    const int64_t next = int64_t(offsets_[size_t(i)]) + counts_[size_t(i) + 1];
-    if (next > std::numeric_limits<int32_t>::max())
-      throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
-    offsets_[size_t(i) + 1] = int32_t(next);
+    sum += counts_[size_t(i) + 1];
+    offsets_[size_t(i) + 1] = int32_t(sum);
   }
+  if (sum > std::numeric_limits<int32_t>::max())
+    throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
   const size_t total = size_t(offsets_[size_t(n)]);
   // In place when every block's lists fit below where the next block's still lie: a block that kept to its region
   // moves down (onto space the blocks before it left), one that outgrew it is copied from its buffer, which holds

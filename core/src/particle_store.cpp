@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace usph::core {
 
@@ -288,8 +289,20 @@ void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   old_to_new_.resize(new_to_old.size());
   for (size_t i = 0; i < new_to_old.size(); ++i) old_to_new_[size_t(new_to_old[i])] = int32_t(i);
   // Scratch channels are recomputed every step: their stale contents need not follow the particles.
-  for (Channel& c : channels_)
-    if (c.spec().persistent || c.spec().ragged) c.permute(new_to_old, old_to_new_, permute_scratch_);
+  moving_.clear();
+  for (size_t k = 0; k < channels_.size(); ++k)
+    if (channels_[k].spec().persistent || channels_[k].spec().ragged) moving_.push_back(k);
+  if (size_ > parallel_grain) {
+    for (const size_t k : moving_) channels_[k].permute(new_to_old, old_to_new_, permute_scratch_);
+    return;
+  }
+  // A small store: each component is too short to split, so the channels go side by side, a scratch per thread
+  // (a few small-store copies of one component).
+  thread_scratch_.resize(size_t(tbb::this_task_arena::max_concurrency()));
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, moving_.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    Channel::PermuteScratch& scratch = thread_scratch_[size_t(tbb::this_task_arena::current_thread_index())];
+    for (size_t q = r.begin(); q < r.end(); ++q) channels_[moving_[q]].permute(new_to_old, old_to_new_, scratch);
+  });
 }
 
 }  // namespace usph::core

@@ -148,6 +148,8 @@ class ParticleStore {
   int32_t size_ = 0;
   std::vector<int32_t> old_to_new_;
   Channel::PermuteScratch permute_scratch_;  // reused: a steady-state permute allocates nothing
+  std::vector<Channel::PermuteScratch> thread_scratch_;  // a small store's permute: one per thread
+  std::vector<size_t> moving_;                           // the channels a permute moves
 };
 
 }  // namespace usph::core
