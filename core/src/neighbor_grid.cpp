@@ -705,55 +705,71 @@ void NeighborGrid::build_wide(const double* const x[3], const int32_t* set_index
   std::vector<int32_t> counts(size_t(n) + 1, 0);
   const size_t span = size_t(2 * reach + 1);
   const size_t max_ranges = span * span * (dims == 3 ? span : 1);
-  // Only particles of sets some row set may list are candidates (boundaries never are): gathered once per cell,
-  // then each row particle's distances in one vector sweep, the mask checked on the hits alone.
+  // Only the particles a row's set may list are its candidates (boundaries never are): gathered once per cell and
+  // row set, then each row particle's list in one vector pass.
   const int sets = mask.sets();
-  std::vector<uint8_t> column(size_t(sets), 0);
-  for (int a = 0; a < sets; ++a)
-    for (int b = 0; b < sets; ++b)
-      if (mask.row_active(a) && mask.allowed(a, b)) column[size_t(b)] = 1;
   const bool three_d = dims == 3;
   const ListRowFn list_row = three_d ? list_row_3d : list_row_2d;
+  // The candidates one row set of a cell may list (mask-filtered, in particle order, padded to 8), built once per
+  // cell and set: a steered fluid row sweeps only the control particles, a control row only the fluid.
+  struct Candidates {
+    int32_t set = -1;
+    int32_t padded = 0;
+    Aligned<double> x, y, z;
+    Aligned<int32_t> j;
+  };
   struct Scratch {
     std::vector<CellRange> ranges;
-    Aligned<double> x, y, z;
-    Aligned<int32_t> j, out;
+    Candidates slot[4];  // up to four row sets of one cell at a time (more are rebuilt as they come)
+    int next = 0;
+    Aligned<int32_t> out;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, cells, 16), [&](const tbb::blocked_range<size_t>& r) {
     Scratch& sc = scratch.local();
     sc.ranges.resize(max_ranges);
+    int nr = 0;
+    auto candidates_for = [&](int32_t si) -> const Candidates& {
+      for (const Candidates& c : sc.slot)
+        if (c.set == si) return c;
+      Candidates& c = sc.slot[sc.next];
+      sc.next = (sc.next + 1) % 4;
+      c.set = si;
+      c.x.clear(), c.y.clear(), c.z.clear(), c.j.clear();
+      const uint8_t* allow_row = mask.data() + size_t(si) * size_t(sets);
+      for (int k = 0; k < nr; ++k) {
+        const CellRange& cr = sc.ranges[size_t(k)];
+        for (int32_t j = cr.begin; j < cr.end; ++j)
+          if (allow_row[set_index[j]]) {
+            c.x.push_back(x[0][j] + cr.shift[0]), c.y.push_back(x[1][j] + cr.shift[1]);
+            c.z.push_back(three_d ? x[2][j] + cr.shift[2] : 0.0), c.j.push_back(j);
+          }
+      }
+      c.padded = (int32_t(c.j.size()) + 7) / 8 * 8;
+      c.x.resize(size_t(c.padded), 1e300), c.y.resize(size_t(c.padded), 1e300), c.z.resize(size_t(c.padded), 1e300);
+      c.j.resize(size_t(c.padded), -1);
+      if (sc.out.size() < size_t(c.padded) + 8) sc.out.resize(size_t(c.padded) + 8);
+      return c;
+    };
     for (size_t ci = r.begin(); ci < r.end(); ++ci) {
       std::vector<int32_t>& buf = wide_buffers_[ci];
       buf.clear();
       bool any_row = false;
       for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1] && !any_row; ++i) any_row = mask.row_active(set_index[i]);
       if (!any_row) continue;
-      const int nr = gather_ranges(ci, sc.ranges.data(), reach);
+      nr = gather_ranges(ci, sc.ranges.data(), reach);
       // Cells in particle order (each appears once: a periodic axis holds at least 2 reach + 1 cells), so every
       // particle's hits come out in particle order without a sort.
       std::sort(sc.ranges.begin(), sc.ranges.begin() + nr, [](const CellRange& a, const CellRange& b) { return a.begin < b.begin; });
-      sc.x.clear(), sc.y.clear(), sc.z.clear(), sc.j.clear();
-      for (int k = 0; k < nr; ++k) {
-        const CellRange& cr = sc.ranges[size_t(k)];
-        for (int32_t j = cr.begin; j < cr.end; ++j)
-          if (column[size_t(set_index[j])]) {
-            sc.x.push_back(x[0][j] + cr.shift[0]), sc.y.push_back(x[1][j] + cr.shift[1]);
-            sc.z.push_back(three_d ? x[2][j] + cr.shift[2] : 0.0), sc.j.push_back(j);
-          }
-      }
-      const int32_t total = int32_t(sc.j.size()), padded = (total + 7) / 8 * 8;
-      sc.x.resize(size_t(padded), 1e300), sc.y.resize(size_t(padded), 1e300), sc.z.resize(size_t(padded), 1e300);
-      sc.j.resize(size_t(padded), -1), sc.out.resize(size_t(padded) + 8);
+      for (Candidates& c : sc.slot) c.set = -1;
       for (int32_t i = cell_start_[ci]; i < cell_start_[ci + 1]; ++i) {
         const int32_t si = set_index[i];
         if (!mask.row_active(si)) continue;
-        const size_t before = buf.size();
-        const int32_t k =
-            list_row(x[0][i], x[1][i], x[2][i], r2, sc.x.data(), sc.y.data(), sc.z.data(), sc.j.data(), padded, i, sc.out.data());
-        for (int32_t q = 0; q < k; ++q)
-          if (mask.allowed(si, set_index[sc.out[size_t(q)]])) buf.push_back(sc.out[size_t(q)]);
-        counts[size_t(i) + 1] = int32_t(buf.size() - before);
+        const Candidates& c = candidates_for(si);
+        const int32_t k = list_row(x[0][i], x[1][i], x[2][i], r2, c.x.data(), c.y.data(), c.z.data(), c.j.data(),
+                                   c.padded, i, sc.out.data());
+        buf.insert(buf.end(), sc.out.begin(), sc.out.begin() + k);
+        counts[size_t(i) + 1] = k;
       }
     }
   });
