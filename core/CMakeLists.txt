@@ -3,6 +3,7 @@ add_library(usph_core STATIC
   src/timeline.cpp
   src/neighbor_grid.cpp
   src/neighbor_list_regions.cpp
+  src/neighbor_list_row.cpp
   src/host_api.cpp
   src/simulation_build.cpp
   src/simulation_blend.cpp

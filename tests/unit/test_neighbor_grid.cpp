@@ -257,6 +257,26 @@ static void fill_unit_cube(ParticleStore& ps, int32_t n, std::mt19937& rng) {
   }
 }
 
+// One warm build: sorts and permutes the store with `warm`, then builds its lists; returns how that build closed up.
+// Then a fresh grid lists the same sorted store, and the two must agree entry for entry.
+NeighborGrid::ListBuildStats rebuild_and_compare_with_fresh(NeighborGrid& warm, ParticleStore& ps,
+                                                            const GridSettings& gs, const InteractionMask& mask,
+                                                            int round) {
+  std::vector<int32_t> perm;
+  const int32_t m = ps.size();
+  const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
+  warm.sort(xs, m, perm);
+  ps.permute(perm);
+  const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
+  warm.build(sorted, ps.sets(), mask, m);
+  NeighborGrid fresh(gs);
+  fresh.sort(sorted, m, perm);
+  fresh.build(sorted, ps.sets(), mask, m);
+  EXPECT_EQ(warm.offsets(), fresh.offsets()) << "round " << round;
+  EXPECT_EQ(warm.neighbors(), fresh.neighbors()) << "round " << round;
+  return warm.last_list_build();
+}
+
 // The lists are written into regions reserved from the last build's sizes and then closed up; a block that
 // outgrows its region goes on in a buffer, and is closed up in place when the slack of the blocks before it holds
 // the excess, else every block goes through a buffer. Whatever the history (lists that grow far past the reserve as
@@ -272,7 +292,6 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   fill_unit_cube(ps, 1200, rng);
   InteractionMask mask(1);
   NeighborGrid warm(gs);
-  std::vector<int32_t> perm;
   // Rounds: as placed; the particles near the centre squeezed towards it (a few blocks outgrow their regions,
   // the others' slack absorbs it: closed up in place); half the particles pulled into a corner (their lists grow
   // several-fold: every block through a buffer); 600 more particles there; everything spread out again.
@@ -299,20 +318,10 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
     if (round == 4)
       for (int32_t i = 0; i < ps.size(); ++i)
         for (int a = 0; a < 3; ++a) ps.x(a)[i] = 3.0 * u(rng);
-    const int32_t m = ps.size();
-    const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
-    warm.sort(xs, m, perm);
-    ps.permute(perm);
-    const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
-    warm.build(sorted, ps.sets(), mask, m);
-    stats.push_back(warm.last_list_build());
+    stats.push_back(rebuild_and_compare_with_fresh(warm, ps, gs, mask, round));
     std::printf("round %d: %d blocks outgrew their regions, %s\n", round, stats.back().outgrown_blocks,
                 stats.back().buffered ? "through buffers" : "in place");
-    NeighborGrid fresh(gs);
-    fresh.sort(sorted, m, perm);
-    fresh.build(sorted, ps.sets(), mask, m);
-    EXPECT_EQ(warm.offsets(), fresh.offsets()) << "round " << round;
-    EXPECT_EQ(warm.neighbors(), fresh.neighbors()) << "round " << round;
+    const int32_t m = ps.size();
     std::set<std::pair<int64_t, int64_t>> listed;
     for (int32_t i = 0; i < m; ++i)
       for (int32_t k = warm.offsets()[size_t(i)]; k < warm.offsets()[size_t(i) + 1]; ++k)
@@ -337,7 +346,6 @@ TEST(NeighborGrid, ListsEqualAFreshBuildUnderRandomLocalSqueezes) {
   fill_unit_cube(ps, 3000, rng);
   InteractionMask mask(1);
   NeighborGrid warm(gs);
-  std::vector<int32_t> perm;
   int in_place_with_outgrown = 0, buffered = 0;
   for (int round = 0; round < 30; ++round) {
     // A ball of radius 0.1-0.2 squeezed towards its centre (factor 0.4-0.8) or spread from it (1.25-1.6).
@@ -348,18 +356,9 @@ TEST(NeighborGrid, ListsEqualAFreshBuildUnderRandomLocalSqueezes) {
       if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= radius * radius) continue;
       ps.x(0)[i] = cx + f * d[0], ps.x(1)[i] = cy + f * d[1], ps.x(2)[i] = cz + f * d[2];
     }
-    const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
-    warm.sort(xs, ps.size(), perm);
-    ps.permute(perm);
-    const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
-    warm.build(sorted, ps.sets(), mask, ps.size());
-    const auto stats = warm.last_list_build();
+    const auto stats = rebuild_and_compare_with_fresh(warm, ps, gs, mask, round);
     if (stats.outgrown_blocks > 0) ++(stats.buffered ? buffered : in_place_with_outgrown);
-    NeighborGrid fresh(gs);
-    fresh.sort(sorted, ps.size(), perm);
-    fresh.build(sorted, ps.sets(), mask, ps.size());
-    ASSERT_EQ(warm.offsets(), fresh.offsets()) << "round " << round;
-    ASSERT_EQ(warm.neighbors(), fresh.neighbors()) << "round " << round;
+    if (::testing::Test::HasFailure()) return;
   }
   std::printf("30 rounds: %d closed up in place around outgrown blocks, %d through buffers\n", in_place_with_outgrown,
               buffered);
