@@ -229,30 +229,30 @@ bool NeighborGrid::merge_movers(int32_t n, std::vector<int32_t>& new_to_old) {
   // in key order; only the others (movers) need sorting, then one merge by (key, index) gives exactly the stable
   // sort's order. Verified, not assumed: out-of-order stayers (a restored or regrown store) fall back.
   if (sorted_keys_.size() != size_t(n)) return false;
-  std::vector<int32_t>& stay = index_scratch_;
-  std::vector<int32_t>& moved = mover_scratch_;
-  stay.clear(), moved.clear();
+  const size_t most_moved = size_t(n) / 8;
+  auto* stay = static_cast<int32_t*>(scratch().lend(ScratchArena::aligned(size_t(n) * 4) + (most_moved + 1) * 4));
+  int32_t* moved = stay + ScratchArena::aligned(size_t(n) * 4) / 4;
+  size_t stayed = 0, movers = 0;
   uint64_t last = 0;
   for (int32_t i = 0; i < n; ++i) {
     const uint64_t k = keys_[size_t(i)];
     if (k != sorted_keys_[size_t(i)]) {
-      moved.push_back(i);
+      // More than an eighth moved: the full radix sort is cheaper than sorting them.
+      if (movers == most_moved) return false;
+      moved[movers++] = i;
       continue;
     }
     if (k < last) return false;
     last = k;
-    stay.push_back(i);
+    stay[stayed++] = i;
   }
-  if (moved.size() > size_t(n) / 8) return false;
-  std::sort(moved.begin(), moved.end(), [&](int32_t a, int32_t b) {
-    return keys_[size_t(a)] != keys_[size_t(b)] ? keys_[size_t(a)] < keys_[size_t(b)] : a < b;
-  });
   auto before = [&](int32_t a, int32_t b) {
     return keys_[size_t(a)] != keys_[size_t(b)] ? keys_[size_t(a)] < keys_[size_t(b)] : a < b;
   };
-  std::merge(stay.begin(), stay.end(), moved.begin(), moved.end(), new_to_old.begin(), before);
+  std::sort(moved, moved + movers, before);
+  std::merge(stay, stay + stayed, moved, moved + movers, new_to_old.begin(), before);
   for (int32_t i = 0; i < n; ++i) sorted_keys_[size_t(i)] = keys_[size_t(new_to_old[size_t(i)])];
-  identity_ = moved.empty();
+  identity_ = movers == 0;
   return true;
 }
 
@@ -267,14 +267,18 @@ void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t
   int bits = 0;
   while (bits < 64 && (max_key >> bits) != 0) ++bits;
   sorted_keys_ = keys_;
-  key_scratch_.resize(size_t(n));
-  index_scratch_.resize(size_t(n));
+  // Each pass reads one pair of arrays and writes the other: the sorted keys and new_to_old, and the scratch.
+  std::byte* lent = static_cast<std::byte*>(scratch().lend(ScratchArena::aligned(size_t(n) * 8) + size_t(n) * 4));
+  uint64_t* key_from = sorted_keys_.data();
+  int32_t* index_from = new_to_old.data();
+  uint64_t* key_to = reinterpret_cast<uint64_t*>(lent);
+  int32_t* index_to = reinterpret_cast<int32_t*>(lent + ScratchArena::aligned(size_t(n) * 8));
   // LSD radix sort: each pass is a stable counting sort on radix_bits of the key.
   std::vector<int32_t> count(size_t(1) << radix_bits);
   for (int shift = 0; shift < bits; shift += radix_bits) {
     std::fill(count.begin(), count.end(), 0);
     const uint64_t mask = (uint64_t(1) << radix_bits) - 1;
-    for (int32_t i = 0; i < n; ++i) ++count[size_t((sorted_keys_[size_t(i)] >> shift) & mask)];
+    for (int32_t i = 0; i < n; ++i) ++count[size_t((key_from[i] >> shift) & mask)];
     int32_t sum = 0;
     for (int32_t& c : count) {
       const int32_t t = c;
@@ -282,13 +286,18 @@ void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t
       sum += t;
     }
     for (int32_t i = 0; i < n; ++i) {
-      const size_t d = size_t((sorted_keys_[size_t(i)] >> shift) & mask);
+      const size_t d = size_t((key_from[i] >> shift) & mask);
       const int32_t dst = count[d]++;
-      key_scratch_[size_t(dst)] = sorted_keys_[size_t(i)];
-      index_scratch_[size_t(dst)] = new_to_old[size_t(i)];
+      key_to[dst] = key_from[i];
+      index_to[dst] = index_from[i];
     }
-    sorted_keys_.swap(key_scratch_);
-    new_to_old.swap(index_scratch_);
+    std::swap(key_from, key_to);
+    std::swap(index_from, index_to);
+  }
+  // An odd number of passes leaves the result in the scratch.
+  if (key_from != sorted_keys_.data()) {
+    std::copy_n(key_from, n, sorted_keys_.data());
+    std::copy_n(index_from, n, new_to_old.data());
   }
 }
 

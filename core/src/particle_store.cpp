@@ -125,10 +125,8 @@ void parallel_copy(const T* from, int64_t n, T* to) {
 }  // namespace
 
 template <class T>
-void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::vector<T>& scratch) {
+void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, T* tmp) {
   const int64_t n = elements_;
-  scratch.resize(size_t(n));
-  T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
     T* column = v.data() + c * n;
     for_chunks(n, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
@@ -140,11 +138,9 @@ void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_ol
 
 template <class T>
 void Channel::permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_old,
-                             const std::vector<int32_t>& new_offsets, std::vector<T>& scratch) {
+                             const std::vector<int32_t>& new_offsets, T* tmp) {
   const int64_t n = elements_;
   const int64_t particles = int64_t(new_to_old.size());
-  scratch.resize(size_t(n));
-  T* tmp = scratch.data();
   for (uint32_t c = 0; c < spec_.components; ++c) {
     T* column = v.data() + c * n;
     for_chunks(particles, parallel_grain / 8, [&](const tbb::blocked_range<int64_t>& r) {
@@ -177,18 +173,20 @@ void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32
       next[i + 1] = next[i] + (offsets_[size_t(o) + 1] - offsets_[size_t(o)]);
     }
     switch (spec_.type) {
-      case ChannelType::real: permute_ragged(reals_, new_to_old, next, scratch.reals); break;
+      case ChannelType::real: permute_ragged(reals_, new_to_old, next, scratch.room(scratch.reals, elements_)); break;
       case ChannelType::int32:
-      case ChannelType::particle_index: permute_ragged(ints_, new_to_old, next, scratch.ints); break;
-      case ChannelType::int64: permute_ragged(longs_, new_to_old, next, scratch.longs); break;
+      case ChannelType::particle_index:
+        permute_ragged(ints_, new_to_old, next, scratch.room(scratch.ints, elements_));
+        break;
+      case ChannelType::int64: permute_ragged(longs_, new_to_old, next, scratch.room(scratch.longs, elements_)); break;
     }
     offsets_.swap(next);
   } else {
     switch (spec_.type) {
-      case ChannelType::real: permute_flat(reals_, new_to_old, scratch.reals); break;
+      case ChannelType::real: permute_flat(reals_, new_to_old, scratch.room(scratch.reals, elements_)); break;
       case ChannelType::int32:
-      case ChannelType::particle_index: permute_flat(ints_, new_to_old, scratch.ints); break;
-      case ChannelType::int64: permute_flat(longs_, new_to_old, scratch.longs); break;
+      case ChannelType::particle_index: permute_flat(ints_, new_to_old, scratch.room(scratch.ints, elements_)); break;
+      case ChannelType::int64: permute_flat(longs_, new_to_old, scratch.room(scratch.longs, elements_)); break;
     }
   }
   if (spec_.type == ChannelType::particle_index) remap_indices(old_to_new);
@@ -286,14 +284,26 @@ int32_t ParticleStore::append(int32_t n) {
 
 void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   if (int32_t(new_to_old.size()) != size_) throw std::invalid_argument("permutation size mismatch");
-  old_to_new_.resize(new_to_old.size());
-  for (size_t i = 0; i < new_to_old.size(); ++i) old_to_new_[size_t(new_to_old[i])] = int32_t(i);
   // Scratch channels are recomputed every step: their stale contents need not follow the particles.
   moving_.clear();
   for (size_t k = 0; k < channels_.size(); ++k)
     if (channels_[k].spec().persistent || channels_[k].spec().ragged) moving_.push_back(k);
-  if (size_ > parallel_grain) {
-    for (const size_t k : moving_) channels_[k].permute(new_to_old, old_to_new_, permute_scratch_);
+  // One lend holds the inverse permutation and, for a large store, the gather buffer of the widest component.
+  const bool large = size_ > parallel_grain;
+  size_t widest = 0;
+  if (large)
+    for (const size_t k : moving_)
+      widest = std::max(widest, size_t(channels_[k].elements()) * channels_[k].element_bytes());
+  const size_t inverse_bytes = ScratchArena::aligned(new_to_old.size() * sizeof(int32_t));
+  auto* lent = static_cast<std::byte*>(scratch().lend(inverse_bytes + widest));
+  int32_t* inverse = reinterpret_cast<int32_t*>(lent);
+  for (size_t i = 0; i < new_to_old.size(); ++i) inverse[size_t(new_to_old[i])] = int32_t(i);
+  const std::span<const int32_t> old_to_new(inverse, new_to_old.size());
+  if (large) {
+    permute_scratch_.lent = lent + inverse_bytes;
+    permute_scratch_.lent_bytes = widest;
+    for (const size_t k : moving_) channels_[k].permute(new_to_old, old_to_new, permute_scratch_);
+    permute_scratch_.lent = nullptr;
     return;
   }
   // A small store: each component is too short to split, so the channels go side by side, a scratch per thread
@@ -301,7 +311,7 @@ void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   thread_scratch_.resize(size_t(tbb::this_task_arena::max_concurrency()));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, moving_.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     Channel::PermuteScratch& scratch = thread_scratch_[size_t(tbb::this_task_arena::current_thread_index())];
-    for (size_t q = r.begin(); q < r.end(); ++q) channels_[moving_[q]].permute(new_to_old, old_to_new_, scratch);
+    for (size_t q = r.begin(); q < r.end(); ++q) channels_[moving_[q]].permute(new_to_old, old_to_new, scratch);
   });
 }
 

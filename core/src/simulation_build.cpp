@@ -36,6 +36,7 @@ Simulation::Simulation(SimulationSettings settings)
   if (!(settings_.spacing > 0.0)) throw std::invalid_argument("particle spacing must be > 0");
   if (!(settings_.min_dt > 0.0) || !(settings_.max_dt >= settings_.min_dt))
     throw std::invalid_argument("need 0 < min_dt <= max_dt");
+  store_.share_scratch(&scratch_);
 }
 
 Simulation::~Simulation() {
@@ -326,6 +327,7 @@ void Simulation::plan_neighbors() {
     gs.period_length = settings_.period_length;
     try {
       grid_ = std::make_unique<NeighborGrid>(gs);
+      grid_->share_scratch(&scratch_);
     } catch (const std::invalid_argument& e) {
       throw SetupError(e.what());
     }

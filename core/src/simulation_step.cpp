@@ -30,6 +30,8 @@ double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 constexpr int32_t chunk = 256;
+// Particles per chunk of the integrator's loops; the rollback copy is laid out chunk by chunk.
+constexpr int32_t rollback_chunk = 4096;
 
 // Chunks of [0, n) in parallel, or one after another (check_writes: a kernel's writes are told apart by chunk).
 template <class F>
@@ -333,24 +335,41 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   double* x[3] = {store_.x(0), store_.x(1), store_.x(2)};
   double* v[3] = {store_.v(0), store_.v(1), store_.v(2)};
   const double* acc[3] = {store_.a(0), store_.a(1), store_.a(2)};
-  saved_x_.resize(size_t(n) * 3);
-  saved_v_.resize(size_t(n) * 3);
   const double pmin[3] = {settings_.period_min[0], settings_.period_min[1], settings_.period_min[2]};
   const double plen[3] = {settings_.period_length[0], settings_.period_length[1], settings_.period_length[2]};
   const int32_t* pinned = store_.pins();
   auto wrap = [&](int a, int32_t i) {
     if (plen[a] > 0.0) x[a][i] -= plen[a] * std::floor((x[a][i] - pmin[a]) / plen[a]);
   };
+  auto moves = [&](int32_t i) { return !set_is_boundary_[size_t(set_of[i])]; };
+  // The rollback copy holds the positions and velocities of the particles of non-boundary sets only (the host
+  // never integrates a static boundary particle, and behaviors leave them alone), six values each, chunk by chunk
+  // in store order, in the scratch arena (the sort and the permutation are done with it by now).
+  const int32_t chunks = (n + rollback_chunk - 1) / rollback_chunk;
+  rollback_start_.assign(size_t(chunks) + 1, 0);
+  auto for_each_chunk = [&](const auto& f) {
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, chunks, 1), [&](const tbb::blocked_range<int32_t>& r) {
+      for (int32_t q = r.begin(); q < r.end(); ++q) f(q, q * rollback_chunk, std::min(n, (q + 1) * rollback_chunk));
+    });
+  };
+  for_each_chunk([&](int32_t q, int32_t begin, int32_t end) {
+    int64_t kept = 0;
+    for (int32_t i = begin; i < end; ++i) kept += moves(i) ? 1 : 0;
+    rollback_start_[size_t(q) + 1] = kept;
+  });
+  for (int32_t q = 0; q < chunks; ++q) rollback_start_[size_t(q) + 1] += rollback_start_[size_t(q)];
+  double* saved = static_cast<double*>(scratch_.lend(size_t(rollback_start_.back()) * 6 * sizeof(double)));
   // Symplectic Euler: v += dt a, then x += dt v, for every unpinned particle of a non-boundary set.
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
-    for (int a = 0; a < 3; ++a)
-      for (int32_t i = r.begin(); i < r.end(); ++i) {
-        saved_x_[size_t(a) * size_t(n) + size_t(i)] = x[a][i];
-        saved_v_[size_t(a) * size_t(n) + size_t(i)] = v[a][i];
-      }
+  for_each_chunk([&](int32_t q, int32_t begin, int32_t end) {
+    double* s = saved + 6 * rollback_start_[size_t(q)];
+    for (int32_t i = begin; i < end; ++i) {
+      if (!moves(i)) continue;
+      for (int a = 0; a < 3; ++a) s[a] = x[a][i], s[3 + a] = v[a][i];
+      s += 6;
+    }
     for (int a = 0; a < dims; ++a)
-      for (int32_t i = r.begin(); i < r.end(); ++i) {
-        if (set_is_boundary_[size_t(set_of[i])] || pinned[i]) continue;
+      for (int32_t i = begin; i < end; ++i) {
+        if (!moves(i) || pinned[i]) continue;
         v[a][i] += dt * acc[a][i];
         x[a][i] += dt * v[a][i];
         wrap(a, i);
@@ -362,16 +381,20 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
   // motion's velocity (their next position comes from the motion at the next step). A hook's correction can carry a
   // particle past a periodic face, so positions are wrapped again: the grid's cells across the face assume them
   // inside the period.
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
+  for_each_chunk([&](int32_t q, int32_t begin, int32_t end) {
     for (int a = 0; a < dims; ++a)
-      for (int32_t i = r.begin(); i < r.end(); ++i)
-        if (!set_is_boundary_[size_t(set_of[i])]) wrap(a, i);
-    for (int32_t i = r.begin(); i < r.end(); ++i) {
-      if (!pinned[i]) continue;
-      for (int a = 0; a < 3; ++a) {
-        x[a][i] = saved_x_[size_t(a) * size_t(n) + size_t(i)];
-        v[a][i] = pinned[i] == 2 ? saved_v_[size_t(a) * size_t(n) + size_t(i)] : 0.0;
+      for (int32_t i = begin; i < end; ++i)
+        if (moves(i)) wrap(a, i);
+    const double* s = saved + 6 * rollback_start_[size_t(q)];
+    for (int32_t i = begin; i < end; ++i) {
+      if (!moves(i)) {
+        if (pinned[i] == 1)
+          for (int a = 0; a < 3; ++a) v[a][i] = 0.0;
+        continue;
       }
+      if (pinned[i])
+        for (int a = 0; a < 3; ++a) x[a][i] = s[a], v[a][i] = pinned[i] == 2 ? s[3 + a] : 0.0;
+      s += 6;
     }
   });
   // A step is bad when state is non-finite or a particle would cross more than the support radius per step.
@@ -422,10 +445,14 @@ bool Simulation::integrate_and_check(double dt, int32_t& bad, std::string& what,
     what = failure_text();
   }
   // Roll back to the state before the step.
-  for (int a = 0; a < 3; ++a) {
-    std::copy_n(saved_x_.begin() + a * n, n, x[a]);
-    std::copy_n(saved_v_.begin() + a * n, n, v[a]);
-  }
+  for_each_chunk([&](int32_t q, int32_t begin, int32_t end) {
+    const double* s = saved + 6 * rollback_start_[size_t(q)];
+    for (int32_t i = begin; i < end; ++i) {
+      if (!moves(i)) continue;
+      for (int a = 0; a < 3; ++a) x[a][i] = s[a], v[a][i] = s[3 + a];
+      s += 6;
+    }
+  });
   return false;
 }
 

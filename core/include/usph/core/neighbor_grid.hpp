@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "usph/core/scratch_arena.hpp"
+
 namespace usph::core {
 
 struct GridSettings {
@@ -56,6 +58,8 @@ class NeighborGrid {
   // Computes cell keys and the stable permutation new_to_old that sorts particles by key. Throws
   // std::runtime_error when the particles spread over more cells than a 64-bit Morton key can address.
   void sort(const double* const x[3], int32_t n, std::vector<int32_t>& new_to_old);
+  // The sort's scratch comes from `arena` (which must outlive the grid) instead of the grid's own.
+  void share_scratch(ScratchArena* arena) { shared_scratch_ = arena; }
   // Whether the last sort left every particle where it was (new_to_old is the identity).
   bool last_sort_identity() const { return identity_; }
   // Builds the CSR lists for positions already in sorted order (after the permutation was applied).
@@ -102,8 +106,12 @@ class NeighborGrid {
   std::array<int64_t, 3> periodic_cells_{};  // cells per periodic axis, 0 if not periodic
   std::array<double, 3> origin_{};
   std::array<int64_t, 3> extent_{};  // cells per axis over the current bounding box
-  std::vector<uint64_t> keys_, sorted_keys_, key_scratch_;
-  std::vector<int32_t> index_scratch_, mover_scratch_;
+  std::vector<uint64_t> keys_, sorted_keys_;
+  // The sort's scratch (radix passes, the merge's stayers and movers): lent from the simulation's arena when it
+  // shares one, else from the grid's own.
+  ScratchArena own_scratch_;
+  ScratchArena* shared_scratch_ = nullptr;
+  ScratchArena& scratch() { return shared_scratch_ ? *shared_scratch_ : own_scratch_; }
   bool identity_ = false;
   // sort()'s fast path when few particles changed cell since the last sort (false: do the full radix sort).
   bool merge_movers(int32_t n, std::vector<int32_t>& new_to_old);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "usph/abi.h"
+#include "usph/core/scratch_arena.hpp"
 
 namespace usph::core {
 
@@ -75,12 +76,22 @@ class Channel {
   void assign(int64_t elements, std::vector<int32_t> offsets, const void* data);
 
   // Gather buffers that every channel of a store shares: one component of one channel at a time, so a store's
-  // permutation needs n elements of each type beside its data, not a second copy of every channel.
+  // permutation needs one component's worth beside its data, not a second copy of every channel. `lent`, when
+  // set, is one untyped buffer of `lent_bytes` (64-byte aligned) that serves every type in place of the vectors.
   struct PermuteScratch {
     std::vector<double> reals;
     std::vector<int32_t> ints;
     std::vector<int64_t> longs;
     std::vector<int32_t> offsets;
+    std::byte* lent = nullptr;
+    size_t lent_bytes = 0;
+    // Room for n elements of T: the lent buffer when it holds them, else `own` grown to n.
+    template <class T>
+    T* room(std::vector<T>& own, int64_t n) {
+      if (lent && lent_bytes >= size_t(n) * sizeof(T)) return reinterpret_cast<T*>(lent);
+      own.resize(size_t(n));
+      return own.data();
+    }
   };
   // new_to_old[i] is the old index of the particle that becomes i; old_to_new its inverse. The data stay where
   // they are (each component is gathered into the scratch and copied back), so pointers to them stay valid.
@@ -88,10 +99,10 @@ class Channel {
 
  private:
   template <class T>
-  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::vector<T>& scratch);
+  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, T* tmp);
   template <class T>
   void permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_old,
-                      const std::vector<int32_t>& new_offsets, std::vector<T>& scratch);
+                      const std::vector<int32_t>& new_offsets, T* tmp);
   void remap_indices(std::span<const int32_t> old_to_new);
 
   ChannelSpec spec_;
@@ -127,6 +138,9 @@ class ParticleStore {
   // Appends n particles with every flat channel at its default and ragged channels empty.
   int32_t append(int32_t n);
   void permute(std::span<const int32_t> new_to_old);
+  // A permutation's scratch (the inverse permutation, one component's gather buffer) comes from `arena` (which must
+  // outlive the store) instead of the store's own.
+  void share_scratch(ScratchArena* arena) { shared_scratch_ = arena; }
 
   // Built-in channels.
   ChannelId position, velocity, acceleration, mass, density, pressure, rest_density, set_index, global_id, pinned;
@@ -146,7 +160,9 @@ class ParticleStore {
  private:
   std::vector<Channel> channels_;
   int32_t size_ = 0;
-  std::vector<int32_t> old_to_new_;
+  ScratchArena own_scratch_;
+  ScratchArena* shared_scratch_ = nullptr;
+  ScratchArena& scratch() { return shared_scratch_ ? *shared_scratch_ : own_scratch_; }
   Channel::PermuteScratch permute_scratch_;  // reused: a steady-state permute allocates nothing
   std::vector<Channel::PermuteScratch> thread_scratch_;  // a small store's permute: one per thread
   std::vector<size_t> moving_;                           // the channels a permute moves

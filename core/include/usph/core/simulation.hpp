@@ -264,6 +264,8 @@ class Simulation {
   [[noreturn]] void stop(const std::string& reason, int32_t particle);
 
   SimulationSettings settings_;
+  // Lent in turn to the grid's sort, the store's permutation and the rollback copy (scratch_arena.hpp).
+  ScratchArena scratch_;
   ParticleStore store_;
   std::vector<ParticleSet> sets_;
   std::vector<BehaviorInstance> instances_;
@@ -273,7 +275,8 @@ class Simulation {
   InteractionMask mask_, setup_mask_;
   std::vector<uint8_t> set_is_boundary_;
   std::vector<int32_t> permutation_;
-  std::vector<double> saved_x_, saved_v_;
+  // Where each chunk of the store starts in the rollback copy (integrate_and_check), chunks + 1 entries.
+  std::vector<int64_t> rollback_start_;
   bool needs_neighbors_ = false;
   bool timeline_dynamic_ = false;       // some weight or property is keyframed: re-evaluate every step
   bool mass_follows_rest_density_ = false;
