@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include "allocator_policy.hpp"
 #include "checkpoint.hpp"
 #include "skin_follow.hpp"
 #include "interrupt.hpp"
@@ -424,6 +425,7 @@ int cmd_run(const std::string& file, const RunOptions& opt, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
+  usph::host::return_large_blocks_to_the_system();
   CLI::App app{"usph: unified SPH simulator (Lenaerts & Dutre 2009 architecture)"};
   app.require_subcommand(1);
   std::vector<std::string> plugin_dirs;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "allocator_policy.hpp"
 #include "plugin_loader.hpp"
 #include "scene.hpp"
 
@@ -42,6 +43,7 @@ double micros_per_particle_step(bool blended, int steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  usph::host::return_large_blocks_to_the_system();  // as usph does
   int steps = 200, repeats = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];

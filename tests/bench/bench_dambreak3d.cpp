@@ -16,6 +16,7 @@
 
 #include <tbb/global_control.h>
 
+#include "allocator_policy.hpp"
 #include "plugin_loader.hpp"
 #include "scene.hpp"
 
@@ -94,6 +95,7 @@ void run(usph::host::PluginLoader& loader, int fluid_target, int steps, int thre
 }  // namespace
 
 int main(int argc, char** argv) {
+  usph::host::return_large_blocks_to_the_system();  // as usph does
   std::vector<double> sizes{30000, 100000, 300000}, threads{1, 2};
   int steps = 30;
   for (int i = 1; i + 1 < argc; i += 2) {

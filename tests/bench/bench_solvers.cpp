@@ -16,6 +16,7 @@
 
 #include <tbb/global_control.h>
 
+#include "allocator_policy.hpp"
 #include "plugin_loader.hpp"
 #include "scene.hpp"
 
@@ -57,6 +58,7 @@ void run(const std::string& solver, double simulate, double spacing, double cfl,
 }  // namespace
 
 int main(int argc, char** argv) {
+  usph::host::return_large_blocks_to_the_system();  // as usph does
   std::vector<std::string> solvers{"wcsph", "dfsph"};
   double simulate = 0.5, spacing = 0.02, cfl = 0.0;  // cfl 0: the scene's
   int threads = 2;
