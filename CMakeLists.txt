@@ -18,6 +18,8 @@ option(USPH_FUZZ "Instrument every target for libFuzzer, ASan and UBSan and add 
 
 include(GNUInstallDirs)
 set(USPH_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/usph/plugins")
+# The surface-mesh module (host/mesh), loaded by the host on its first mesh.
+set(USPH_MESH_MODULE_SUBDIR "${CMAKE_INSTALL_LIBDIR}/usph")
 # Build-tree layout mirrors the install so the host finds plugins at ../<libdir>/usph/plugins from its binary.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(USPH_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/${USPH_PLUGIN_SUBDIR}")

@@ -1,6 +1,6 @@
 add_library(usph_host STATIC src/plugin_loader.cpp src/scene.cpp src/output.cpp src/study.cpp src/release_delay.cpp src/particle_budget.cpp src/set_motion.cpp src/sheet_shape.cpp src/emitter_spec.cpp src/plate_period.cpp src/granular_runout.cpp src/set_overlap.cpp src/expression.cpp
   src/output_spec.cpp src/mesh_output.cpp src/run_info.cpp src/elf_check.cpp src/checkpoint.cpp src/interrupt.cpp
-  src/gltf_animation.cpp src/mesh_queries.cpp src/skin_shape.cpp src/skin_follow.cpp src/allocator_policy.cpp)
+  src/gltf_animation.cpp src/mesh_queries.cpp src/skin_shape.cpp src/skin_follow.cpp src/allocator_policy.cpp src/mesh_library.cpp)
 target_include_directories(usph_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Compiled in batches of eight sources (a unity build): each source's own code is small beside the headers it parses
 # (yaml-cpp, Boost, the standard library), and CI builds this library three times.
@@ -16,8 +16,12 @@ target_compile_definitions(usph_host PUBLIC BOOST_DLL_USE_STD_FS USPH_PLUGIN_SUB
   USPH_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
 if(USPH_MESH)
-  target_link_libraries(usph_host PUBLIC usph_mesh)
-  target_compile_definitions(usph_host PUBLIC USPH_HAVE_MESH)
+  # Only the module (and its triangle mesh type): OpenVDB is mapped when a run writes its first mesh.
+  target_link_libraries(usph_host PUBLIC usph_triangle_mesh)
+  target_include_directories(usph_host PRIVATE ${PROJECT_SOURCE_DIR}/host/mesh)
+  target_compile_definitions(usph_host PUBLIC USPH_HAVE_MESH
+    PRIVATE USPH_MESH_MODULE_SUBDIR="${USPH_MESH_MODULE_SUBDIR}")
+  add_dependencies(usph_host usph_mesh_module)
 endif()
 
 add_subdirectory(render)

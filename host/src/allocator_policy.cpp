@@ -1,5 +1,7 @@
 #include "allocator_policy.hpp"
 
+#include <cstdlib>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -8,8 +10,8 @@ namespace usph::host {
 
 void return_large_blocks_to_the_system() {
 #if defined(__GLIBC__)
-  // A fixed threshold also turns off glibc's dynamic adjustment of it.
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  // A user's own MALLOC_MMAP_THRESHOLD_ wins. A fixed threshold also turns off glibc's dynamic adjustment of it.
+  if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 16 << 20);
 #endif
 }
 

@@ -8,7 +8,7 @@
 #include "output.hpp"
 
 #ifdef USPH_HAVE_MESH
-#include "particle_surface.hpp"
+#include "mesh_library.hpp"
 #endif
 
 namespace usph::host {
@@ -27,6 +27,10 @@ MeshWriter::MeshWriter(const SceneSpec& scene, std::filesystem::path dir)
   if (spec_.enabled && spec_.selections.empty())
     for (const auto& s : scene.sets)
       if (!s.boundary) spec_.selections.push_back({s.name, false, {}});
+#ifdef USPH_HAVE_MESH
+  // The module loads now, so a missing one stops the run before its first step, not at its first frame.
+  if (spec_.enabled) mesh_surface_function();
+#endif
 }
 
 #ifdef USPH_HAVE_MESH
@@ -73,17 +77,23 @@ void MeshWriter::write(const core::Simulation& sim, int index) {
   for (const auto& sel : spec_.selections) {
     const auto centres = selected_centres(sim, sel);
     particles_ += int64_t(centres.size());
-    const mesh::ParticleSurface surface(centres, o);
     char stem[160];
     std::snprintf(stem, sizeof stem, "mesh_%s_%05d", file_safe(sel.name).c_str(), index);
+    mesh::TriangleMesh triangles;
+    const std::filesystem::path vdb = dir_ / (std::string(stem) + ".vdb");
+    mesh::SurfaceRequest request;
+    request.centres = &centres;
+    request.options = o;
+    request.mesh = spec_.obj ? &triangles : nullptr;
+    request.vdb = spec_.vdb ? &vdb : nullptr;
+    mesh_surface_function()(request);
     if (spec_.obj) {
       char comment[256];
       std::snprintf(comment, sizeof comment, "usph surface of %s '%s' at t = %.9g s: %zu particles, radius %g d, voxel %g d, smoothing %d",
                     sel.behavior ? "behavior" : "set", sel.name.c_str(), sim.time(), centres.size(), spec_.radius,
                     spec_.voxel, spec_.smoothing);
-      write_file_atomically(dir_ / (std::string(stem) + ".obj"), surface.mesh().to_obj(comment));
+      write_file_atomically(dir_ / (std::string(stem) + ".obj"), triangles.to_obj(comment));
     }
-    if (spec_.vdb) surface.write_vdb(dir_ / (std::string(stem) + ".vdb"));
   }
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

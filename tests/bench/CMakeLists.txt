@@ -29,6 +29,7 @@ set_tests_properties(bench_solvers_full PROPERTIES LABELS bench_full TIMEOUT 360
 # Meshing cost per frame against the simulation of that frame.
 if(USPH_MESH)
   usph_bench(bench_mesh)
+  target_link_libraries(bench_mesh PRIVATE usph_mesh)
   add_test(NAME bench_mesh_smoke COMMAND bench_mesh --repeat 1)
   set_tests_properties(bench_mesh_smoke PROPERTIES LABELS bench TIMEOUT 600)
 endif()
