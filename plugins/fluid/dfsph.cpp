@@ -11,7 +11,7 @@
 // V_j grad W_ij per list entry for the solves' loops, fluid.hpp); the divergence solve from the state hook
 // (before the equation-of-state pass packs the velocities for the viscous forces), with the previous step's dt;
 // the constant-density solve from the integrate hook, after the host's v += dt a, x += dt v with the non-pressure
-// accelerations: it corrects v by dt a_p and x by dt^2 a_p. The stored gradients are those of the positions packed
+// accelerations: it corrects v by dt a_p and x by dt^2 a_p. The stored gradients are those of the positions
 // in the begin stage, so every sum sees the neighborhood of the lists.
 #include <algorithm>
 #include <cmath>
@@ -100,8 +100,8 @@ template <class G, uint32_t Type>
   // Below this the particle is alone: no pressure (SPlisHSPlasH's m_eps, made relative to the spacing).
   const double eps = 1e-6 / (c.spacing * c.spacing);
   const double h2 = k.support_sq, quarter_h2 = 0.25 * h2, w0 = k.value(0.0);
-  const Packed* p = in.packed.data();
-  const usph::sdk::PackedPositions<Packed> positions{p};
+  const double* volumes = usph::sdk::data(c, volume);
+  const usph::sdk::ContextPositions positions{c};
   const double* role = s.role.data();
   float* store[3] = {s.pair_gradient.data(), s.pair_gradient.data() + s.entries,
                      D == 3 ? s.pair_gradient.data() + 2 * s.entries : nullptr};
@@ -111,9 +111,9 @@ template <class G, uint32_t Type>
   for (int32_t i = c.begin; i < c.end; ++i) {
     s.factor[size_t(i)] = 0.0;
     if (!active(c, i)) continue;
-    double gx = 0, gy = 0, gz = 0, sum = 0, number = p[i].volume * w0;
+    double gx = 0, gy = 0, gz = 0, sum = 0, number = volumes[i] * w0;
     int32_t n = c.neighbor_offsets[i];
-    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE { part[q] = role[j], volume[q] = p[j].volume; };
+    auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE { part[q] = role[j], volume[q] = volumes[j]; };
     auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
       double sx = gx, sy = gy, sz = gz, ss = sum, sn = number;
       float* out0 = store[0] + n;
@@ -382,8 +382,11 @@ template <class G, uint32_t Type>
   Dfsph& s = in.solver;
   const auto k = usph::sdk::kernel_of(c);
   const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
-  const Packed* p = in.packed.data();
-  const usph::sdk::PackedPositions<Packed> positions{p};
+  // The begin stage's positions: this pass runs after the constant-density solve has moved the particles.
+  usph::sdk::ContextPositions positions{c};
+  const double* x0 = s.begin_position.data();
+  const size_t n = size_t(c.particle_count);
+  positions.x = x0, positions.y = x0 + n, positions.z = x0 + 2 * n;
   const double* kappa = s.kappa.data();
   usph::sdk::NeighborBlock<kBlock> nb;
   alignas(64) double push[kBlock];  // m_j w_j kappa_j: 0 unless j is a fluid particle under pressure

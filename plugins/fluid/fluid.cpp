@@ -73,7 +73,6 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       }
       return USPH_OK;
     case USPH_STAGE_BEGIN:
-      in.packed.resize(size_t(c.particle_count));
       in.state.resize(size_t(c.particle_count));
       if (in.dfsph) {
         in.solver.resize(size_t(c.particle_count));
@@ -87,6 +86,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
         in.solver.pair_gradient.resize(in.solver.entries * c.dimensions);
         in.solver.solids = false;
         for (int32_t i = 0; i < c.particle_count && !in.solver.solids; ++i) in.solver.solids = is_solid(c, i);
+        in.solver.begin_position.resize(in.solver.solids ? 3 * size_t(c.particle_count) : 0);
       }
       in.solver.two_sided = usph::sdk::get(c, free_surface, 0) == 0.0;
       return USPH_OK;

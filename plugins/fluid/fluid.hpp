@@ -106,10 +106,8 @@ inline constexpr auto reaction = usph::sdk::channel_handle<usph_real>(channels, 
 // Neighbors per block of the blocked pair loops (wcsph.cpp, dfsph.cpp's factor pass).
 inline constexpr int kBlock = 64;
 
-// Per-neighbor data gathered in the pair loops, packed so one neighbor is one or two cache lines.
-struct Packed {
-  double x, y, z, volume;
-};
+// The force pass's j-side data, packed so that one neighbor is two cache lines. (Positions and volumes are read
+// from the host's arrays: a row's neighbors come in runs of a cell's contiguous particles.)
 struct PackedState {
   double vx, vy, vz;
   double pressure_term;  // m_j^2 p_j / rho_j^2 (Solenthaler & Pajarola's p_j / delta_j^2)
@@ -149,6 +147,9 @@ struct Dfsph {
   // begin stage to the end stage of a step (ABI contract, 4). Stored in float (relative error 6e-8, far below the
   // solves' tolerances; the sums are in double): 12 bytes per list entry in 3D, 8 in 2D.
   std::vector<float> pair_gradient;
+  // With solids only: the positions at the begin stage (component a at a * particles + i), which the reaction pass
+  // reads after the constant-density solve has moved the particles, so that it sums the stored gradients' pairs.
+  std::vector<double> begin_position;
   size_t entries = 0;
   const float* gradient(int axis) const { return pair_gradient.data() + size_t(axis) * entries; }
   double dt = 0.0;                // the step the current solve works with
@@ -167,7 +168,6 @@ struct Dfsph {
 struct Instance {
   double derived_c = 0.0;
   bool dfsph = false;  // pressure_solver: dfsph
-  std::vector<Packed> packed;
   std::vector<PackedState> state;
   Dfsph solver;
   // Checkpoints (ABI 1.3): what setup derived and the solver's counters; the per-step buffers are rebuilt.

@@ -17,14 +17,16 @@ namespace usph_fluid {
 void pack(const usph_pass_context& c) {
   Instance& in = instance(c);
   const double* v = usph::sdk::data(c, volume);
-  const bool z = c.dimensions == 3;
-  for (int32_t i = c.begin; i < c.end; ++i)
-    in.packed[size_t(i)] = Packed{c.position[0][i], c.position[1][i], z ? c.position[2][i] : 0.0, v[i]};
   // DFSPH's factor pass reads whether each neighbor takes part, and how, from one array: a solid is a boundary
   // moving with its own velocity, as in WCSPH.
   if (in.dfsph)
     for (int32_t i = c.begin; i < c.end; ++i)
       in.solver.role[size_t(i)] = is_boundary(c, i) || usph::sdk::weight(c, i) == 0.0 ? -v[i] : v[i];
+  if (in.dfsph && in.solver.solids) {
+    const size_t n = size_t(c.particle_count);
+    for (size_t a = 0; a < 3; ++a)
+      std::copy(c.position[a] + c.begin, c.position[a] + c.end, in.solver.begin_position.data() + a * n + c.begin);
+  }
 }
 
 // ---- density: rho_i = rho0_i sum_j V_j W_ij (number density; boundary volumes after Akinci) ----------------------
@@ -36,15 +38,17 @@ template <class G, uint32_t Type>
   const auto k = usph::sdk::kernel_of(c);
   usph::sdk::NeighborBlock<kBlock, false> b;
   alignas(64) double vol[kBlock];
-  const Packed* p = instance(c).packed.data();
-  const usph::sdk::PackedPositions<Packed> positions{p};
+  // Positions and volumes from the host's arrays: a cell's particles are contiguous, so a row's neighbors come in
+  // runs and the loads stream (a packed copy cost 32 bytes per particle for no measurable speed).
+  const double* volumes = usph::sdk::data(c, volume);
+  const usph::sdk::ContextPositions positions{c};
   const double w0 = k.value(0.0);
   const double h2 = k.support_sq;
   for (int32_t i = c.begin; i < c.end; ++i) {
     if (usph::sdk::weight(c, i) == 0.0) continue;
-    double sum = p[i].volume * w0;
+    double sum = volumes[i] * w0;
     usph::sdk::for_each_neighbor_block(
-        geometry, c, i, positions, b, [&](int q, int32_t j) USPH_ALWAYS_INLINE { vol[q] = p[j].volume; },
+        geometry, c, i, positions, b, [&](int q, int32_t j) USPH_ALWAYS_INLINE { vol[q] = volumes[j]; },
         [&](const usph::sdk::NeighborBlock<kBlock, false>& g, int count) USPH_ALWAYS_INLINE {
           double s = sum;
 #pragma omp simd reduction(+ : s)
@@ -163,9 +167,8 @@ template <class G, bool Xsph, bool Pressure, uint32_t Type>
   usph::sdk::NeighborBlock<kBlock> nb;
   StateBlock g;
   const Instance& in = instance(c);
-  const Packed* p = in.packed.data();
   const PackedState* st = in.state.data();
-  const usph::sdk::PackedPositions<Packed> positions{p};
+  const usph::sdk::ContextPositions positions{c};
   const double h = 0.5 * c.support;
   const double eps2 = 0.01 * h * h;
   const double h2 = k.support_sq, quarter_h2 = 0.25 * h2;
