@@ -197,11 +197,10 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
                                " m); a particle has probably escaped the scene");
     extent_[size_t(a)] = int64_t(span) + 2;
   }
-  keys_.resize(size_t(n));
   if (!periodic_) {
     const int64_t top[3] = {extent_[0] - 1, extent_[1] - 1, extent_[2] - 1};
     tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
-      open_keys(x, dims, origin_.data(), cell_.data(), top, r.begin(), r.end(), keys_.data());
+      open_keys(x, dims, origin_.data(), cell_.data(), top, r.begin(), r.end(), keys_);
     });
     return;
   }
@@ -214,7 +213,7 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
         if (np > 0) k = ((k % np) + np) % np;
         c[a] = uint64_t(std::clamp<int64_t>(k, 0, extent_[size_t(a)] - 1));
       }
-      keys_[size_t(i)] = dims == 3 ? spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2)
+      keys_[i] = dims == 3 ? spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2)
                                    : spread2(c[0]) | (spread2(c[1]) << 1);
     }
   });
@@ -230,12 +229,13 @@ bool NeighborGrid::merge_movers(int32_t n, std::vector<int32_t>& new_to_old) {
   // sort's order. Verified, not assumed: out-of-order stayers (a restored or regrown store) fall back.
   if (sorted_keys_.size() != size_t(n)) return false;
   const size_t most_moved = size_t(n) / 8;
-  auto* stay = static_cast<int32_t*>(scratch().lend(ScratchArena::aligned(size_t(n) * 4) + (most_moved + 1) * 4));
-  int32_t* moved = stay + ScratchArena::aligned(size_t(n) * 4) / 4;
+  // The stayers in the key scratch, the movers in the index scratch (sort()'s layout).
+  int32_t* stay = reinterpret_cast<int32_t*>(key_scratch_);
+  int32_t* moved = index_scratch_;
   size_t stayed = 0, movers = 0;
   uint64_t last = 0;
   for (int32_t i = 0; i < n; ++i) {
-    const uint64_t k = keys_[size_t(i)];
+    const uint64_t k = keys_[i];
     if (k != sorted_keys_[size_t(i)]) {
       // More than an eighth moved: the full radix sort is cheaper than sorting them.
       if (movers == most_moved) return false;
@@ -246,33 +246,37 @@ bool NeighborGrid::merge_movers(int32_t n, std::vector<int32_t>& new_to_old) {
     last = k;
     stay[stayed++] = i;
   }
-  auto before = [&](int32_t a, int32_t b) {
-    return keys_[size_t(a)] != keys_[size_t(b)] ? keys_[size_t(a)] < keys_[size_t(b)] : a < b;
-  };
+  auto before = [&](int32_t a, int32_t b) { return keys_[a] != keys_[b] ? keys_[a] < keys_[b] : a < b; };
   std::sort(moved, moved + movers, before);
   std::merge(stay, stay + stayed, moved, moved + movers, new_to_old.begin(), before);
-  for (int32_t i = 0; i < n; ++i) sorted_keys_[size_t(i)] = keys_[size_t(new_to_old[size_t(i)])];
+  for (int32_t i = 0; i < n; ++i) sorted_keys_[size_t(i)] = keys_[new_to_old[size_t(i)]];
   identity_ = movers == 0;
   return true;
 }
 
 void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t>& new_to_old) {
+  // One lend for the whole sort: the keys, then the radix passes' key and index scratch (the merge's stayers and
+  // movers fit in those two).
+  const size_t key_bytes = ScratchArena::aligned(size_t(n) * 8);
+  auto* lent = static_cast<std::byte*>(scratch().lend(2 * key_bytes + size_t(n) * 4));
+  keys_ = reinterpret_cast<uint64_t*>(lent);
+  key_scratch_ = reinterpret_cast<uint64_t*>(lent + key_bytes);
+  index_scratch_ = reinterpret_cast<int32_t*>(lent + 2 * key_bytes);
   compute_keys(x, n);
   new_to_old.resize(size_t(n));
   if (merge_movers(n, new_to_old)) return;
   identity_ = false;
   for (int32_t i = 0; i < n; ++i) new_to_old[size_t(i)] = i;
   uint64_t max_key = 0;
-  for (uint64_t k : keys_) max_key = std::max(max_key, k);
+  for (int32_t i = 0; i < n; ++i) max_key = std::max(max_key, keys_[i]);
   int bits = 0;
   while (bits < 64 && (max_key >> bits) != 0) ++bits;
-  sorted_keys_ = keys_;
+  sorted_keys_.assign(keys_, keys_ + n);
   // Each pass reads one pair of arrays and writes the other: the sorted keys and new_to_old, and the scratch.
-  std::byte* lent = static_cast<std::byte*>(scratch().lend(ScratchArena::aligned(size_t(n) * 8) + size_t(n) * 4));
   uint64_t* key_from = sorted_keys_.data();
   int32_t* index_from = new_to_old.data();
-  uint64_t* key_to = reinterpret_cast<uint64_t*>(lent);
-  int32_t* index_to = reinterpret_cast<int32_t*>(lent + ScratchArena::aligned(size_t(n) * 8));
+  uint64_t* key_to = key_scratch_;
+  int32_t* index_to = index_scratch_;
   // LSD radix sort: each pass is a stable counting sort on radix_bits of the key.
   std::vector<int32_t> count(size_t(1) << radix_bits);
   for (int shift = 0; shift < bits; shift += radix_bits) {
@@ -425,7 +429,9 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
     for (int b = 0; b < sets; ++b)
       if (!mask.allowed(a, b)) row_all[size_t(a)] = 0;
   const uint8_t* allow = mask.data();
-  counts_.assign(size_t(n) + 1, 0);
+  // Each row's list length, for close_up: scratch, lent for the build (the sort and the permutation are done).
+  counts_ = static_cast<int32_t*>(scratch().lend((size_t(n) + 1) * sizeof(int32_t)));
+  std::fill_n(counts_, size_t(n) + 1, 0);
   const bool three_d = settings_.dimensions == 3;
   const detail::ListRowFn list_row = three_d ? detail::list_row_3d : detail::list_row_2d;
 

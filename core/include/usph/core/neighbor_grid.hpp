@@ -106,7 +106,11 @@ class NeighborGrid {
   std::array<int64_t, 3> periodic_cells_{};  // cells per periodic axis, 0 if not periodic
   std::array<double, 3> origin_{};
   std::array<int64_t, 3> extent_{};  // cells per axis over the current bounding box
-  std::vector<uint64_t> keys_, sorted_keys_;
+  std::vector<uint64_t> sorted_keys_;  // kept: the next sort tells movers by them
+  // Lent for one sort (sort()): the keys in store order, and the radix passes' key and index scratch.
+  uint64_t* keys_ = nullptr;
+  uint64_t* key_scratch_ = nullptr;
+  int32_t* index_scratch_ = nullptr;
   // The sort's scratch (radix passes, the merge's stayers and movers): lent from the simulation's arena when it
   // shares one, else from the grid's own.
   ScratchArena own_scratch_;
@@ -124,7 +128,7 @@ class NeighborGrid {
   std::vector<int64_t> cell_linear_;   // occupied cell -> its linear table coordinate (when use_table_)
   std::vector<int64_t> table_offsets_; // linear offsets of the reach-1 neighbor cells, in gather_ranges' order
   std::vector<int32_t> offsets_, neighbors_;
-  std::vector<int32_t> counts_;
+  int32_t* counts_ = nullptr;  // each row's list length, lent for one build
   ListBuildStats last_build_;
   // Where a block of cells lists its neighbors: a reserved region of neighbors_, then (past its capacity) a buffer
   // of its own. A sink with no region and no buffer only counts.
