@@ -81,4 +81,29 @@ TEST(MeshOutput, BehaviorSelectionMeshesTheParticlesCarryingIt) {
   EXPECT_FALSE(fs::exists(out.path() / "run" / "mesh_ball_00000.vdb"));
 }
 
+// The host loads OpenVDB's module (lib/usph/libusph_mesh.so beside its bin/) only for meshes. A usph binary without
+// it beside: the run stops before its first step, exit code 1, naming the file, why and what to do, and writes no
+// frame.
+TEST(MeshOutput, AMissingMeshModuleStopsTheRunBeforeItsFirstStepNamingTheFile) {
+  TempDir dir;
+  ASSERT_FALSE(dir.path().empty());
+  fs::create_directories(dir.path() / "bin");
+  const fs::path exe = dir.path() / "bin" / "usph";
+  fs::copy_file(USPH_EXE, exe);
+  const fs::path out = dir.path() / "out";
+  const auto run = test_support::run_command("env -u USPH_PLUGIN_PATH '" + exe.string() + "' --plugin-path '" +
+                                             USPH_PLUGIN_DIR + "' run '" + (test_dir / "mesh_sphere_3d.yaml").string() +
+                                             "' --quiet --out '" + out.string() + "'");
+  EXPECT_EQ(run.status, 1) << run.output;
+  const std::string module = (dir.path() / USPH_MESH_MODULE_SUBDIR / "libusph_mesh.so").string();
+  const std::string expected = "usph: error: surface meshes: cannot load " + module + ": " + module +
+                               ": cannot open shared object file: No such file or directory; it is built and "
+                               "installed with usph when OpenVDB is found (apt-get install libopenvdb-dev, then "
+                               "rebuild), or leave output.mesh out of the scene";
+  EXPECT_NE(run.output.find(expected), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out / "frame_00000.vtu")) << "a frame was written";
+  EXPECT_FALSE(fs::exists(out / "frame_00000.vtp")) << "a frame was written";
+  EXPECT_FALSE(fs::exists(out / "mesh_ball_00000.obj")) << "a mesh was written";
+}
+
 }  // namespace
