@@ -431,7 +431,9 @@ void NeighborGrid::build(const double* const x[3], const int32_t* set_index, con
   const uint8_t* allow = mask.data();
   // Each row's list length, for close_up: scratch, lent for the build (the sort and the permutation are done).
   counts_ = static_cast<int32_t*>(scratch().lend((size_t(n) + 1) * sizeof(int32_t)));
-  std::fill_n(counts_, size_t(n) + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(n) + 1, 65536), [&](const tbb::blocked_range<size_t>& r) {
+    std::fill(counts_ + r.begin(), counts_ + r.end(), 0);
+  });
   const bool three_d = settings_.dimensions == 3;
   const detail::ListRowFn list_row = three_d ? detail::list_row_3d : detail::list_row_2d;
 

@@ -502,7 +502,10 @@ void Simulation::step(double limit) {
     run_stage(USPH_STAGE_BEGIN);
     run_stage(USPH_STAGE_DENSITY);
     run_stage(USPH_STAGE_STATE);
-    for (int a = 0; a < 3; ++a) std::fill_n(store_.a(a), store_.size(), 0.0);
+    // In parallel: at a million particles the three components are 24 MB, a few ms serial every step.
+    for_chunks(store_.size(), 16384, false, [&](const tbb::blocked_range<int32_t>& r) {
+      for (int a = 0; a < 3; ++a) std::fill(store_.a(a) + r.begin(), store_.a(a) + r.end(), 0.0);
+    });
     run_stage(USPH_STAGE_FORCES);
     run_stage(USPH_STAGE_CLUSTERS);
     run_stage(USPH_STAGE_SOLVE);
