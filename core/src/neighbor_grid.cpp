@@ -214,7 +214,7 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
         c[a] = uint64_t(std::clamp<int64_t>(k, 0, extent_[size_t(a)] - 1));
       }
       keys_[i] = dims == 3 ? spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2)
-                                   : spread2(c[0]) | (spread2(c[1]) << 1);
+                     : spread2(c[0]) | (spread2(c[1]) << 1);
     }
   });
 }
