@@ -236,8 +236,10 @@ int cmd_check(const std::string& file, const std::vector<std::string>& extra) {
   host::PluginLoader loader;
   host::SceneSpec scene = load_scene(file, loader, extra);
   auto sim = host::build_simulation(scene);
-  // What `run` does before the first stage: merge the channel tables, plan the blend, create the instances.
+  // What `run` does before the first stage: merge the channel tables, plan the blend, create the instances, and
+  // load the mesh module when the scene writes meshes.
   sim->prepare();
+  const host::MeshWriter meshes(scene, std::filesystem::path());
   std::cout << file << ": ok: " << scene.dimensions << "D, " << sim->particles().size() << " particles in "
             << scene.sets.size() << " sets, " << scene.behaviors.size() << " behaviors, end " << scene.end << " s\n";
   std::cout << "  particles per set (hollow boxes with an open top, and cut shapes, counted whole): "

@@ -83,7 +83,7 @@ TEST(MeshOutput, BehaviorSelectionMeshesTheParticlesCarryingIt) {
 
 // The host loads OpenVDB's module (lib/usph/libusph_mesh.so beside its bin/) only for meshes. A usph binary without
 // it beside: the run stops before its first step, exit code 1, naming the file, why and what to do, and writes no
-// frame.
+// frame; `usph check` says the same.
 TEST(MeshOutput, AMissingMeshModuleStopsTheRunBeforeItsFirstStepNamingTheFile) {
   TempDir dir;
   ASSERT_FALSE(dir.path().empty());
@@ -104,6 +104,12 @@ TEST(MeshOutput, AMissingMeshModuleStopsTheRunBeforeItsFirstStepNamingTheFile) {
   EXPECT_FALSE(fs::exists(out / "frame_00000.vtu")) << "a frame was written";
   EXPECT_FALSE(fs::exists(out / "frame_00000.vtp")) << "a frame was written";
   EXPECT_FALSE(fs::exists(out / "mesh_ball_00000.obj")) << "a mesh was written";
+  // `usph check` finds it as `run` does.
+  const auto check = test_support::run_command("env -u USPH_PLUGIN_PATH '" + exe.string() + "' --plugin-path '" +
+                                               USPH_PLUGIN_DIR + "' check '" +
+                                               (test_dir / "mesh_sphere_3d.yaml").string() + "'");
+  EXPECT_EQ(check.status, 1) << check.output;
+  EXPECT_NE(check.output.find(expected), std::string::npos) << check.output;
 }
 
 }  // namespace
