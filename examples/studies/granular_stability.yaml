@@ -12,4 +12,4 @@ study:
   output: out/study_granular_stability
 grid:
   grains.friction_angle: [20, 25, 30, 35, 40]
-  cfl: [0.25, 0.5, 1.0, 2.0]
+  cfl: [0.25, 0.5, 1.0, 2.0, 4.0]

@@ -1,5 +1,5 @@
 // Drucker-Prager sand on the deviatoric stress (methods-round2 sec. 2.5), tension positive, sigma = -p I + s:
-//   L_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij,  D = sym L,  Omega = skew L                      (state stage)
+//   L_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij,  D = sym L,  Omega = skew L   (end stage, new velocities)
 //   a_i += sum_j m_j (s_i / rho_i^2 + s_j / rho_j^2) grad_i W_ij  (sand neighbors, pair weight)
 //        + sum_b (2 / rho_i) s_i^w V_b grad_i W_ib                 (static boundaries: the stress mirrored, a rough
 //                                                                   wall; s^w = s tan phi_w / tan phi)  (forces)
@@ -7,7 +7,8 @@
 //   tau = 3 alpha p + k; sqrt(J2) > tau: s *= tau / sqrt(J2); tau <= 0: s = 0                          (end)
 // (Bui, Fukagawa, Sako & Ohno 2008, eqs. 20-33; SPHinXsys's shear-stress update and return mapping.) The pressure
 // is the fluid's (its equation of state on the same particle); the update runs at the end of an accepted step with
-// its dt and the velocity gradient of its start, so a retried step sees the same stress.
+// its dt and the velocity gradient of its new velocities (symplectic Euler for v and s; sand.cpp), so a retried step
+// sees the same stress.
 #include <algorithm>
 #include <cmath>
 

@@ -21,15 +21,18 @@ double max_dt(const usph_pass_context& ctx) {
   return dt;
 }
 
+// The velocity gradient runs in the end stage, before the stress update of the same chunk, at the step's new
+// velocities: s^{n+1} from v^{n+1} is symplectic Euler for the pair (v, s); from v^n (the state stage, sand 1.0.0)
+// it was forward Euler, which amplifies every elastic wave by sqrt(1 + (omega dt)^2) a step (README, "Time stepping").
 constexpr usph_pass_desc passes[] = {
-    usph::sdk::pass("velocity_gradient", USPH_PASS_PAIR, USPH_STAGE_STATE, &usph::sdk::kernel<&velocity_gradient_pass>),
     usph::sdk::pass("granular_stress", USPH_PASS_PAIR, USPH_STAGE_FORCES, &usph::sdk::kernel<&stress_force_pass>),
+    usph::sdk::pass("velocity_gradient", USPH_PASS_PAIR, USPH_STAGE_END, &usph::sdk::kernel<&velocity_gradient_pass>),
     usph::sdk::pass("drucker_prager", USPH_PASS_PARTICLE, USPH_STAGE_END, &usph::sdk::kernel<&stress_update_pass>),
 };
 
 constexpr usph_behavior_desc make_sand() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "sand", "1.0.0",
+      "sand", "1.1.0",
       "Granular flow as an SPH continuum: Drucker-Prager elasto-plasticity on the deviatoric stress (Bui, Fukagawa, "
       "Sako & Ohno 2008; the shear-stress update of SPHinXsys) with the pressure of the fluid behavior on the same "
       "particle: s += dt (2G dev D + s Omega^T + Omega s), returned onto sqrt(J2) <= 3 alpha p + k, alpha = "
@@ -44,7 +47,7 @@ constexpr usph_behavior_desc make_sand() {
 
 constexpr usph_behavior_desc sand = make_sand();
 const usph_behavior_desc* const behaviors[] = {&sand};
-constexpr usph_library_desc library = usph::sdk::library("usph-sand", "1.0.0", behaviors);
+constexpr usph_library_desc library = usph::sdk::library("usph-sand", "1.1.0", behaviors);
 
 }  // namespace
 }  // namespace usph_sand

@@ -39,7 +39,7 @@ inline constexpr auto wall_friction_angle = usph::sdk::scalar_handle(properties,
 inline constexpr usph_channel_desc channels[] = {
     usph::sdk::channel("sand_stress", "deviatoric stress s (xx, yy, zz, xy, xz, yz), tension positive", "Pa",
                        USPH_CHANNEL_REAL, 6, USPH_CHANNEL_PERSISTENT),
-    usph::sdk::channel("sand_velocity_gradient", "L = grad v of the step's start (3x3, row-major: dv_r/dx_c)", "1/s",
+    usph::sdk::channel("sand_velocity_gradient", "L = grad v at the step's end (3x3, row-major: dv_r/dx_c)", "1/s",
                        USPH_CHANNEL_REAL, 9, USPH_CHANNEL_NO_OUTPUT),
     usph::sdk::channel("sand_yield_pressure", "the pressure the yield cone uses: Shepard average of the sand "
                        "neighbors' pressures (clamped at 0), sum V p W / sum V W", "Pa", USPH_CHANNEL_REAL, 1,

@@ -1,5 +1,6 @@
 // Sand (plugins/sand): the planar granular column collapse at aspect ratio 2 against the experimental runout band;
-// the deposit's speeds and its creep afterwards are printed (not yet at rest: a known failure).
+// the deposit keeps its front and slope afterwards (2 s in the default suite, 10 s in the fine one); its speeds are
+// printed (the largest is not yet under 1 % of sqrt(g H0): a known failure).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +48,24 @@ Deposit deposit(const usph::core::Simulation& sim, int set, double d) {
           std::atan2(surface(x1) - surface(x2), x2 - x1) * 180.0 / M_PI};
 }
 
-void collapse(double spacing, bool rest_check) {
+// The deposit for `more` seconds after the collapse (1.5 s): the issue asks that it keeps its front and slope (no
+// creep below the friction angle). Asserted: the front moves by less than a quarter of a spacing and the slope by
+// less than 0.5 degrees. Reported, not asserted: the height (the top grain at the back wall settles by up to a
+// spacing) and the speeds, whose largest stays above 1 % of sqrt(g H0) (the bottom row jitters against the floor;
+// plugins/sand/README.md, failure modes).
+void check_rest(usph::core::Simulation& sim, int column, double spacing, const Deposit& a, double more) {
+  const double scale = std::sqrt(9.81 * 0.2);
+  sim.advance_to(1.5 + more);
+  const Deposit b = deposit(sim, column, spacing);
+  std::printf("deposit after %g s more: runout %.4f m (moved %.2e m), height %.4f m (moved %.2e m), slope %.1f deg "
+              "(was %.1f), 99th-percentile speed %.2e m/s (%.2f %% of sqrt(g H0)), the largest %.2e m/s (%.2f %%)\n",
+              more, b.runout, b.runout - a.runout, b.height, b.height - a.height, b.angle, a.angle, b.speed_99,
+              100.0 * b.speed_99 / scale, b.max_speed, 100.0 * b.max_speed / scale);
+  EXPECT_LT(std::abs(b.runout - a.runout), 0.25 * spacing) << "the front crept";
+  EXPECT_LT(std::abs(b.angle - a.angle), 0.5) << "the slope crept";
+}
+
+void collapse(double spacing, double rest_seconds) {
   auto run = validation::load(examples + "granular_collapse.yaml", spacing);
   auto& sim = *run->sim;
   sim.setup();
@@ -63,28 +81,19 @@ void collapse(double spacing, bool rest_check) {
               a.angle, a.speed_99, 100.0 * a.speed_99 / scale, a.max_speed, 100.0 * a.max_speed / scale);
   EXPECT_GE(runout, 2.4);
   EXPECT_LE(runout, 3.6);
-  // Not asserted, reported: the deposit is not at rest by the issue's measure (max speed under 1 % of sqrt(g H0)):
-  // it keeps creeping at 2-3 % (plugins/sand/README.md, failure modes).
-  if (!rest_check) return;
-  // The deposit for 10 s more: the issue asks that its front, height and slope keep (no creep below the friction
-  // angle).
-  sim.advance_to(11.5);
-  const Deposit b = deposit(sim, column, spacing);
-  std::printf("deposit after 10 s more: runout %.4f m (moved %.2e m), height %.4f m (moved %.2e m), slope %.1f deg, "
-              "max speed %.2e m/s\n", b.runout, b.runout - a.runout, b.height, b.height - a.height, b.angle,
-              b.max_speed);
-  // Not asserted, reported: the deposit creeps (its free surface has no strength, plugins/sand/README.md).
+  check_rest(sim, column, spacing, a, rest_seconds);
 }
 
 }  // namespace
 
-// Coarse: 25 particles across H0 (d = 8 mm), the collapse only.
-TEST(GranularCollapse, RunoutAtAspectRatioTwoIsInsideTheExperimentalBand) { collapse(0.008, false); }
+// Coarse: 25 particles across H0 (d = 8 mm), and the deposit for 2 s more (sand 1.0.0's stress update crept here:
+// the slope lost 1.3 degrees and the front moved 1 mm, 0.12 d, in those 2 s).
+TEST(GranularCollapse, RunoutAtAspectRatioTwoIsInsideTheBandAndTheDepositKeepsItsSlope) { collapse(0.008, 2.0); }
 
 // Fine: 50 across H0 (d = 4 mm, as the methods brief asks for), and the deposit followed for 10 s more.
 TEST(GranularCollapseFine, RunoutInTheBandAndTheDepositAfterTenSecondsFine) {
   if (!fine()) GTEST_SKIP() << "set USPH_FINE=1 (ctest -L validation_fine)";
-  collapse(0.004, true);
+  collapse(0.004, 10.0);
 }
 
 // Sand fading to water by weight (0.6-0.8 s, after the deposit has formed): before, the deposit's front has stopped
