@@ -1,8 +1,9 @@
 // Drucker-Prager sand on the deviatoric stress (methods-round2 sec. 2.5), tension positive, sigma = -p I + s:
 //   L_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij,  D = sym L,  Omega = skew L   (end stage, new velocities)
 //   a_i += sum_j m_j (s_i / rho_i^2 + s_j / rho_j^2) grad_i W_ij  (sand neighbors, pair weight)
-//        + sum_b (2 / rho_i) s_i^w V_b grad_i W_ib                 (static boundaries: the stress mirrored, a rough
+//        + sum_b (2 / rho_i) s_i^w V_b grad_i W_ib                 (boundaries: the stress mirrored, a rough
 //                                                                   wall; s^w = s tan phi_w / tan phi)  (forces)
+//   with a boundary neighbor b as i's mirrored ghost in L: v_b - v_i becomes 2 (v_b - v_i)
 //   s <- s + dt (2 G dev D + s Omega^T + Omega s), then the return onto the cone: with p clamped at 0,
 //   tau = 3 alpha p + k; sqrt(J2) > tau: s *= tau / sqrt(J2); tau <= 0: s = 0                          (end)
 // (Bui, Fukagawa, Sako & Ohno 2008, eqs. 20-33; SPHinXsys's shear-stress update and return mapping.) The pressure
@@ -75,11 +76,11 @@ void velocity_gradient_pass(const usph_pass_context& ctx) {
     usph::sdk::for_each_neighbor(ctx, i, [&](int32_t j, const auto& x, double r) {
       if (r <= 0.0 || r >= ctx.support) return;
       Eigen::Vector3d dv = Eigen::Vector3d::Zero();
-      // Walls are at rest: no slip, as the mirrored stress makes them rough.
-      if (!is_wall(ctx, j))
-        for (uint32_t a = 0; a < ctx.dimensions; ++a) dv(a) = ctx.velocity[a][j] - ctx.velocity[a][i];
-      else
-        for (uint32_t a = 0; a < ctx.dimensions; ++a) dv(a) = -ctx.velocity[a][i];
+      // A wall particle stands for i's ghost mirrored through the wall: velocity 2 v_b - v_i (no slip; Adami, Hu &
+      // Adams 2012) and stress s_i (the force pass). Then the wall's force is the adjoint of this term, so it does
+      // no more work than the stress stores; with v_b (sand 1.1.0) it did twice that and pumped grains beside walls.
+      const double ghost = is_wall(ctx, j) ? 2.0 : 1.0;
+      for (uint32_t a = 0; a < ctx.dimensions; ++a) dv(a) = ghost * (ctx.velocity[a][j] - ctx.velocity[a][i]);
       L += volume_of(ctx, j) * dv * gradient(k, x, r).transpose();
     });
     for (int r = 0; r < 3; ++r)

@@ -32,7 +32,7 @@ constexpr usph_pass_desc passes[] = {
 
 constexpr usph_behavior_desc make_sand() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "sand", "1.1.0",
+      "sand", "1.2.0",
       "Granular flow as an SPH continuum: Drucker-Prager elasto-plasticity on the deviatoric stress (Bui, Fukagawa, "
       "Sako & Ohno 2008; the shear-stress update of SPHinXsys) with the pressure of the fluid behavior on the same "
       "particle: s += dt (2G dev D + s Omega^T + Omega s), returned onto sqrt(J2) <= 3 alpha p + k, alpha = "
@@ -47,7 +47,7 @@ constexpr usph_behavior_desc make_sand() {
 
 constexpr usph_behavior_desc sand = make_sand();
 const usph_behavior_desc* const behaviors[] = {&sand};
-constexpr usph_library_desc library = usph::sdk::library("usph-sand", "1.1.0", behaviors);
+constexpr usph_library_desc library = usph::sdk::library("usph-sand", "1.2.0", behaviors);
 
 }  // namespace
 }  // namespace usph_sand

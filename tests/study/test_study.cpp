@@ -274,8 +274,8 @@ TEST(Study, PlatePeriodWithoutAProbeNamesTheMissingKey) {
   fs::remove_all(dir);
 }
 
-// granular_runout: the normalised runout of the sand column against a reference, as test_sand measures it (3.582
-// at 25 particles across H0 with sand 1.1.0, so |3.582 - 3| / 3 = 0.194).
+// granular_runout: the normalised runout of the sand column against a reference, as test_sand measures it (3.317
+// at 25 particles across H0 with sand 1.2.0, so |3.317 - 3| / 3 = 0.106).
 TEST(Study, GranularRunoutMeasuresTheRunoutAgainstItsReference) {
   const fs::path out = fresh_dir("runout");
   const Result r = run("study small_granular_runout.yaml --no-charts --out '" + out.string() + "'");
@@ -285,7 +285,7 @@ TEST(Study, GranularRunoutMeasuresTheRunoutAgainstItsReference) {
   const double e = std::stod(t[1][column(t[0], "error")]);
   std::printf("granular_runout at d = 0.008: error %.4f (runout %.3f or %.3f)\n", e, 3.0 * (1 - e), 3.0 * (1 + e));
   EXPECT_EQ(t[1][column(t[0], "status")], "stable");
-  EXPECT_NEAR(e, std::abs(3.582 - 3.0) / 3.0, 0.01);
+  EXPECT_NEAR(e, std::abs(3.317 - 3.0) / 3.0, 0.01);
   fs::remove_all(out);
 }
 

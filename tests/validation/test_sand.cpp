@@ -1,6 +1,6 @@
 // Sand (plugins/sand): the planar granular column collapse at aspect ratio 2 against the experimental runout band;
-// the deposit keeps its front and slope afterwards (2 s in the default suite, 10 s in the fine one); its speeds are
-// printed (the largest is not yet under 1 % of sqrt(g H0): a known failure).
+// the deposit is at rest (the largest speed under 1 % of sqrt(g H0)) and keeps its front and slope afterwards (2 s in
+// the default suite, 10 s in the fine one).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,11 +48,9 @@ Deposit deposit(const usph::core::Simulation& sim, int set, double d) {
           std::atan2(surface(x1) - surface(x2), x2 - x1) * 180.0 / M_PI};
 }
 
-// The deposit for `more` seconds after the collapse (1.5 s): the issue asks that it keeps its front and slope (no
-// creep below the friction angle). Asserted: the front moves by less than a quarter of a spacing and the slope by
-// less than 0.5 degrees. Reported, not asserted: the height (the top grain at the back wall settles by up to a
-// spacing) and the speeds, whose largest stays above 1 % of sqrt(g H0) (the bottom row jitters against the floor;
-// plugins/sand/README.md, failure modes).
+// The deposit for `more` seconds after the collapse (1.5 s): the issue asks that it is static (the largest speed
+// under 1 % of sqrt(g H0)) and keeps its front and slope (no creep below the friction angle). Asserted: the speed,
+// the front within a quarter of a spacing and the slope within 0.5 degrees.
 void check_rest(usph::core::Simulation& sim, int column, double spacing, const Deposit& a, double more) {
   const double scale = std::sqrt(9.81 * 0.2);
   sim.advance_to(1.5 + more);
@@ -63,6 +61,7 @@ void check_rest(usph::core::Simulation& sim, int column, double spacing, const D
               100.0 * b.speed_99 / scale, b.max_speed, 100.0 * b.max_speed / scale);
   EXPECT_LT(std::abs(b.runout - a.runout), 0.25 * spacing) << "the front crept";
   EXPECT_LT(std::abs(b.angle - a.angle), 0.5) << "the slope crept";
+  EXPECT_LT(b.max_speed, 0.01 * scale) << "the deposit is not at rest";
 }
 
 void collapse(double spacing, double rest_seconds) {
@@ -81,14 +80,15 @@ void collapse(double spacing, double rest_seconds) {
               a.angle, a.speed_99, 100.0 * a.speed_99 / scale, a.max_speed, 100.0 * a.max_speed / scale);
   EXPECT_GE(runout, 2.4);
   EXPECT_LE(runout, 3.6);
+  EXPECT_LT(a.max_speed, 0.01 * scale) << "the deposit is not at rest at 1.5 s";
   check_rest(sim, column, spacing, a, rest_seconds);
 }
 
 }  // namespace
 
 // Coarse: 25 particles across H0 (d = 8 mm), and the deposit for 2 s more (sand 1.0.0's stress update crept here:
-// the slope lost 1.3 degrees and the front moved 1 mm, 0.12 d, in those 2 s).
-TEST(GranularCollapse, RunoutAtAspectRatioTwoIsInsideTheBandAndTheDepositKeepsItsSlope) { collapse(0.008, 2.0); }
+// the slope lost 0.9 degrees in those 2 s; with 1.1.0's walls a corner grain still orbited at 3 % of sqrt(g H0)).
+TEST(GranularCollapse, RunoutInTheBandAndTheDepositIsAtRestAndKeepsItsSlope) { collapse(0.008, 2.0); }
 
 // Fine: 50 across H0 (d = 4 mm, as the methods brief asks for), and the deposit followed for 10 s more.
 TEST(GranularCollapseFine, RunoutInTheBandAndTheDepositAfterTenSecondsFine) {
