@@ -227,29 +227,35 @@ bool NeighborGrid::merge_movers(int32_t n, std::vector<int32_t>& new_to_old) {
   // The particles whose key is the one they had at the last sort (the store was permuted by it since) are still
   // in key order; only the others (movers) need sorting, then one merge by (key, index) gives exactly the stable
   // sort's order. Verified, not assumed: out-of-order stayers (a restored or regrown store) fall back.
-  if (sorted_keys_.size() != size_t(n)) return false;
+  // A particle's key at the last sort is its cell's (the cells of that sort, in particle order).
+  if (cell_start_.empty() || cell_start_.back() != n) return false;
   const size_t most_moved = size_t(n) / 8;
   // The stayers in the key scratch, the movers in the index scratch (sort()'s layout).
   int32_t* stay = reinterpret_cast<int32_t*>(key_scratch_);
   int32_t* moved = index_scratch_;
   size_t stayed = 0, movers = 0;
   uint64_t last = 0;
-  for (int32_t i = 0; i < n; ++i) {
-    const uint64_t k = keys_[i];
-    if (k != sorted_keys_[size_t(i)]) {
-      // More than an eighth moved: the full radix sort is cheaper than sorting them.
-      if (movers == most_moved) return false;
-      moved[movers++] = i;
-      continue;
+  for (size_t c = 0; c + 1 < cell_start_.size(); ++c) {
+    const uint64_t was = cell_keys_[c];
+    for (int32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+      const uint64_t k = keys_[i];
+      if (k != was) {
+        // More than an eighth moved: the full radix sort is cheaper than sorting them.
+        if (movers == most_moved) return false;
+        moved[movers++] = i;
+        continue;
+      }
+      if (k < last) return false;
+      last = k;
+      stay[stayed++] = i;
     }
-    if (k < last) return false;
-    last = k;
-    stay[stayed++] = i;
   }
   auto before = [&](int32_t a, int32_t b) { return keys_[a] != keys_[b] ? keys_[a] < keys_[b] : a < b; };
   std::sort(moved, moved + movers, before);
   std::merge(stay, stay + stayed, moved, moved + movers, new_to_old.begin(), before);
-  for (int32_t i = 0; i < n; ++i) sorted_keys_[size_t(i)] = keys_[new_to_old[size_t(i)]];
+  // The stayers' scratch is free again: the sorted keys go there, for the cells.
+  for (int32_t i = 0; i < n; ++i) key_scratch_[i] = keys_[new_to_old[size_t(i)]];
+  find_cells(key_scratch_, size_t(n));
   identity_ = movers == 0;
   return true;
 }
@@ -271,9 +277,9 @@ void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t
   for (int32_t i = 0; i < n; ++i) max_key = std::max(max_key, keys_[i]);
   int bits = 0;
   while (bits < 64 && (max_key >> bits) != 0) ++bits;
-  sorted_keys_.assign(keys_, keys_ + n);
-  // Each pass reads one pair of arrays and writes the other: the sorted keys and new_to_old, and the scratch.
-  uint64_t* key_from = sorted_keys_.data();
+  // Each pass reads one pair of arrays and writes the other: the keys (sorted in place of the store-order ones,
+  // which are not needed after) and new_to_old, and the scratch.
+  uint64_t* key_from = keys_;
   int32_t* index_from = new_to_old.data();
   uint64_t* key_to = key_scratch_;
   int32_t* index_to = index_scratch_;
@@ -299,26 +305,23 @@ void NeighborGrid::sort(const double* const x[3], int32_t n, std::vector<int32_t
     std::swap(index_from, index_to);
   }
   // An odd number of passes leaves the result in the scratch.
-  if (key_from != sorted_keys_.data()) {
-    std::copy_n(key_from, n, sorted_keys_.data());
-    std::copy_n(index_from, n, new_to_old.data());
-  }
+  if (index_from != new_to_old.data()) std::copy_n(index_from, n, new_to_old.data());
+  find_cells(key_from, size_t(n));
 }
 
-void NeighborGrid::find_cells() {
-  const size_t n = sorted_keys_.size();
+void NeighborGrid::find_cells(const uint64_t* sorted_keys, size_t n) {
   // Counted first, then filled branch-free (every key is written; the cell index advances where the key changes,
   // which with a few particles a cell no branch predicts); one spare entry takes the writes past the last start.
   size_t cells = n > 0 ? 1 : 0;
-  for (size_t i = 1; i < n; ++i) cells += sorted_keys_[i] != sorted_keys_[i - 1] ? 1 : 0;
+  for (size_t i = 1; i < n; ++i) cells += sorted_keys[i] != sorted_keys[i - 1] ? 1 : 0;
   cell_keys_.resize(cells + 1);
   cell_start_.resize(cells + 1);
   size_t c = 0;
   for (size_t i = 0; i < n; ++i) {
-    const uint64_t k = sorted_keys_[i];
+    const uint64_t k = sorted_keys[i];
     cell_keys_[c] = k;
     cell_start_[c] = int32_t(i);
-    c += (i == 0 || k != sorted_keys_[i - 1]) ? 1 : 0;
+    c += (i == 0 || k != sorted_keys[i - 1]) ? 1 : 0;
   }
   cell_keys_.resize(cells);
   cell_start_[cells] = int32_t(n);
@@ -421,7 +424,8 @@ int NeighborGrid::gather_ranges(size_t cell, CellRange* out, int reach) const {
 }
 
 void NeighborGrid::build(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n) {
-  find_cells();
+  if (cell_start_.empty() || cell_start_.back() != n)
+    throw std::logic_error("NeighborGrid::build: the particles are not those of the last sort (sort first)");
   const double h2 = settings_.support * settings_.support;
   const int sets = mask.sets();
   std::vector<uint8_t> row_all(size_t(sets), 1);

@@ -62,7 +62,8 @@ class NeighborGrid {
   void share_scratch(ScratchArena* arena) { shared_scratch_ = arena; }
   // Whether the last sort left every particle where it was (new_to_old is the identity).
   bool last_sort_identity() const { return identity_; }
-  // Builds the CSR lists for positions already in sorted order (after the permutation was applied).
+  // Builds the CSR lists for positions already in sorted order (after the permutation was applied); the particles
+  // must be those of the last sort (std::logic_error otherwise).
   void build(const double* const x[3], const int32_t* set_index, const InteractionMask& mask, int32_t n);
 
   // A second list from the same cells (after build(), same order), of radius `radius` >= H: for every particle of a
@@ -97,7 +98,8 @@ class NeighborGrid {
     double shift[3];
   };
   void compute_keys(const double* const x[3], int32_t n);
-  void find_cells();
+  // The occupied cells, their particle ranges and the cell table from the keys in sorted order (within sort()).
+  void find_cells(const uint64_t* sorted_keys, size_t n);
   // The particle ranges of the cells within `reach` cells of `cell` (out holds (2 reach + 1)^D entries).
   int gather_ranges(size_t cell, CellRange* out, int reach) const;
 
@@ -106,8 +108,8 @@ class NeighborGrid {
   std::array<int64_t, 3> periodic_cells_{};  // cells per periodic axis, 0 if not periodic
   std::array<double, 3> origin_{};
   std::array<int64_t, 3> extent_{};  // cells per axis over the current bounding box
-  std::vector<uint64_t> sorted_keys_;  // kept: the next sort tells movers by them
-  // Lent for one sort (sort()): the keys in store order, and the radix passes' key and index scratch.
+  // Lent for one sort (sort()): the keys in store order, and the radix passes' key and index scratch. The next sort
+  // tells movers by the cells (cell_keys_, cell_start_), which hold every particle's key of this one.
   uint64_t* keys_ = nullptr;
   uint64_t* key_scratch_ = nullptr;
   int32_t* index_scratch_ = nullptr;
