@@ -78,7 +78,8 @@ void velocity_gradient_pass(const usph_pass_context& ctx) {
       Eigen::Vector3d dv = Eigen::Vector3d::Zero();
       // A wall particle stands for i's ghost mirrored through the wall: velocity 2 v_b - v_i (no slip; Adami, Hu &
       // Adams 2012) and stress s_i (the force pass). Then the wall's force is the adjoint of this term, so it does
-      // no more work than the stress stores; with v_b (sand 1.1.0) it did twice that and pumped grains beside walls.
+      // no more work than the stress stores; with v_b (sand 1.1.0 and before) it did twice that and pumped grains
+      // beside walls.
       const double ghost = is_wall(ctx, j) ? 2.0 : 1.0;
       for (uint32_t a = 0; a < ctx.dimensions; ++a) dv(a) = ghost * (ctx.velocity[a][j] - ctx.velocity[a][i]);
       L += volume_of(ctx, j) * dv * gradient(k, x, r).transpose();
