@@ -183,6 +183,68 @@ TEST(RigidFluidCoupling, DfsphTotalMomentumIsConstantOverAThousandSteps) {
   momentum_is_constant("rigid_fluid_momentum_dfsph.yaml", "dfsph");
 }
 
+// Half rigid, half water (rigid_half_water_momentum.yaml): the blend keeps the total momentum, and the rigid half
+// holds the body's shape. The shape is measured as the largest distance of a body particle from where the body's
+// rigid motion would put it (its initial offset from the centre, rotated by the least-squares rotation), against the
+// same body carrying water alone (weight 0 of rigid). Each step the rigid half moves a particle halfway back to that
+// place, so at these steps the half-rigid body keeps its shape to well under a spacing while the water blob does not.
+namespace {
+double shape_deviation(const usph::core::Simulation& sim, int set, const std::vector<Eigen::Vector2d>& start) {
+  const auto& ps = sim.particles();
+  std::vector<Eigen::Vector2d> now;
+  std::vector<size_t> which;
+  for (int32_t i = 0; i < ps.size(); ++i)
+    if (ps.sets()[i] == set) now.emplace_back(ps.x(0)[i], ps.x(1)[i]), which.push_back(size_t(ps.ids()[i]));
+  // The start is indexed by global id; centroids, then the least-squares rotation angle (2D Procrustes).
+  Eigen::Vector2d c0 = Eigen::Vector2d::Zero(), c1 = Eigen::Vector2d::Zero();
+  for (size_t k = 0; k < now.size(); ++k) c0 += start[which[k]], c1 += now[k];
+  c0 /= double(now.size()), c1 /= double(now.size());
+  double sxx = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < now.size(); ++k) {
+    const Eigen::Vector2d a = start[which[k]] - c0, b = now[k] - c1;
+    sxx += a.dot(b), sxy += a.x() * b.y() - a.y() * b.x();
+  }
+  const double th = std::atan2(sxy, sxx);
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(th).toRotationMatrix();
+  double worst = 0.0;
+  for (size_t k = 0; k < now.size(); ++k) worst = std::max(worst, (now[k] - c1 - R * (start[which[k]] - c0)).norm());
+  return worst;
+}
+
+double run_blend(const std::string& scene, double rigid_weight, double& momentum_change) {
+  auto run = validation::load(scenes + scene, 0.01, [&](usph::host::SceneSpec& s) {
+    for (auto& set : s.sets)
+      if (set.name == "body")
+        for (auto& u : set.behaviors) u.weight = u.name == "body" ? rigid_weight : 1.0 - rigid_weight;
+  });
+  auto& sim = *run->sim;
+  sim.setup();
+  const int body = validation::set_index(sim, "body");
+  const auto& ps = sim.particles();
+  std::vector<Eigen::Vector2d> start(size_t(ps.size()));
+  for (int32_t i = 0; i < ps.size(); ++i) start[size_t(ps.ids()[i])] = {ps.x(0)[i], ps.x(1)[i]};
+  const Eigen::Vector3d p0 = validation::set_motion(sim, -1).momentum;
+  momentum_change = 0.0;
+  while (sim.steps() < 1000) {
+    sim.advance_to(sim.time() + 0.001);
+    momentum_change = std::max(momentum_change, (validation::set_motion(sim, -1).momentum - p0).norm() / p0.norm());
+  }
+  return shape_deviation(sim, body, start);
+}
+}  // namespace
+
+TEST(RigidBlend, HalfRigidHalfWaterBodyConservesMomentumAndHoldsItsShape) {
+  double dp_half = 0.0, dp_water = 0.0;
+  const double half = run_blend("rigid_half_water_momentum.yaml", 0.5, dp_half);
+  const double water = run_blend("rigid_half_water_momentum.yaml", 0.0, dp_water);
+  std::printf("half-rigid body in water, 1000 steps: largest relative momentum change %.2e (water alone %.2e); "
+              "largest particle offset from the body's rigid motion %.3e m (%.3f d), the same body of water alone "
+              "%.3e m (%.3f d)\n", dp_half, dp_water, half, half / 0.01, water, water / 0.01);
+  EXPECT_LT(dp_half, 1e-9);
+  EXPECT_LT(half, 0.1 * 0.01) << "the rigid half did not hold the shape";
+  EXPECT_GT(water, 3.0 * half) << "the water alone kept the shape as well: the comparison shows nothing";
+}
+
 namespace {
 
 bool fine() { return std::getenv("USPH_FINE") != nullptr; }
