@@ -193,8 +193,16 @@ double shape_deviation(const usph::core::Simulation& sim, int set, const std::ve
   const auto& ps = sim.particles();
   std::vector<Eigen::Vector2d> now;
   std::vector<size_t> which;
-  for (int32_t i = 0; i < ps.size(); ++i)
-    if (ps.sets()[i] == set) now.emplace_back(ps.x(0)[i], ps.x(1)[i]), which.push_back(size_t(ps.ids()[i]));
+  // The box is periodic (0.4 m): each position as the minimum image about the set's first particle.
+  const double period = 0.4;
+  Eigen::Vector2d first(0.0, 0.0);
+  for (int32_t i = 0; i < ps.size(); ++i) {
+    if (ps.sets()[i] != set) continue;
+    Eigen::Vector2d x(ps.x(0)[i], ps.x(1)[i]);
+    if (now.empty()) first = x;
+    for (int a = 0; a < 2; ++a) x(a) = first(a) + (x(a) - first(a)) - period * std::nearbyint((x(a) - first(a)) / period);
+    now.push_back(x), which.push_back(size_t(ps.ids()[i]));
+  }
   // The start is indexed by global id; centroids, then the least-squares rotation angle (2D Procrustes).
   Eigen::Vector2d c0 = Eigen::Vector2d::Zero(), c1 = Eigen::Vector2d::Zero();
   for (size_t k = 0; k < now.size(); ++k) c0 += start[which[k]], c1 += now[k];
