@@ -85,6 +85,9 @@ int Simulation::add_instance(const std::string& name, int call, std::vector<std:
 }
 
 void Simulation::use(int set, int instance, double weight, std::optional<Track> track) {
+  // The ABI promises every behavior a weight of 0 on static boundary particles (abi.h, usph_pass_context.weight).
+  if (sets_.at(size_t(set)).boundary)
+    throw std::invalid_argument("set '" + sets_[size_t(set)].name + "' is a static boundary and takes no behaviors");
   sets_.at(size_t(set)).uses.push_back(ParticleSet::Use{instance, weight, std::move(track)});
 }
 

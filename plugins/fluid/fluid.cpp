@@ -74,6 +74,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
       return USPH_OK;
     case USPH_STAGE_BEGIN:
       in.state.resize(size_t(c.particle_count));
+      in.artificial.resize(in.dfsph || artificial_uniform(c) ? 0 : size_t(c.particle_count));
       if (in.dfsph) {
         in.solver.resize(size_t(c.particle_count));
         // The factor pass stores a gradient per list entry (fluid.hpp): the host builds the lists before this
@@ -167,7 +168,7 @@ double max_dt(const usph_pass_context& c) {
 
 usph_behavior_desc make_fluid() {
   usph_behavior_desc d = usph::sdk::behavior(
-      "fluid", "1.5.0",
+      "fluid", "1.5.1",
       "Weakly compressible SPH (Becker & Teschner 2007) or, with pressure_solver: dfsph, divergence-free SPH "
       "(Bender & Koschier 2015, 2017): density by summation in number-density form "
       "(Solenthaler & Pajarola 2008), Tait equation of state clamped at zero, symmetric pressure force, Morris et "

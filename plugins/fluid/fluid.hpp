@@ -106,19 +106,16 @@ inline constexpr auto reaction = usph::sdk::channel_handle<usph_real>(channels, 
 // Neighbors per block of the blocked pair loops (wcsph.cpp, dfsph.cpp's factor pass).
 inline constexpr int kBlock = 64;
 
-// The force pass's j-side data, packed so that one neighbor is two cache lines. (Positions and volumes are read
-// from the host's arrays: a row's neighbors come in runs of a cell's contiguous particles.)
+// The force pass's j-side data that only the state stage derives, 32 bytes per particle of the store (issue 14,
+// mark 4: it was 104, with copies of what the host holds). The force pass reads the rest where it lives, from the
+// host's arrays (velocities, masses, volumes, weights) and the property views (nu, the boundary viscosity): a row's
+// neighbors come in runs of a cell's contiguous particles, so those loads stream. Where the packed copy held a 0
+// for a static boundary or a solid (its mass, weight or viscosity), every term that reads the host's value instead
+// is multiplied by that neighbor's pair weight, which is 0, so the sums are the same to the bit.
 struct PackedState {
-  double vx, vy, vz;
   double pressure_term;  // m_j^2 p_j / rho_j^2 (Solenthaler & Pajarola's p_j / delta_j^2)
   double mirror;         // rho0_j p_j (1/rho_j^2 + 1/rho0_j^2): j's Akinci term against a boundary share
-  double boundary_volume;  // V_j as a boundary to others: Akinci's V_b, or m_j / rho0_j for a moving particle
-  double visc_volume;  // m_j / rho_j (fluid) or V_j (boundary, solid)
-  double visc_nu;      // nu_j; 0 for boundary (the fluid particle's boundary_viscosity applies)
-  double nu_b2;        // 2 boundary_viscosity_j (its friction against a boundary share); 0 without fluid
-  double mass;         // m_j (moving), 0 (boundary)
-  double av;           // alpha_j h c_j; 0 where the weight is 0
-  double weight;       // w_j of the fluid (0 for boundaries)
+  double visc_volume;    // m_j / rho_j (fluid) or V_j (boundary, solid)
   double wall_pressure;  // p_b >= 0 of a static boundary particle (Adami et al. 2012, eq. 27); -1: none (mirror)
 };
 
@@ -169,6 +166,9 @@ struct Instance {
   double derived_c = 0.0;
   bool dfsph = false;  // pressure_solver: dfsph
   std::vector<PackedState> state;
+  // alpha_j h c_j of the artificial viscosity (0 without Tait pressure): per particle only where alpha or c differ
+  // between particles (blended instances); otherwise the force pass takes one value for all.
+  std::vector<double> artificial;
   Dfsph solver;
   // Checkpoints (ABI 1.3): what setup derived and the solver's counters; the per-step buffers are rebuilt.
   void save(usph::sdk::StateWriter& w) const;
@@ -188,6 +188,16 @@ inline bool xsph_on(const usph_pass_context& c) {
 inline double sound_speed(const usph_pass_context& c, int32_t i) {
   const double given = usph::sdk::get(c, speed_of_sound, i);
   return std::isnan(given) ? instance(c).derived_c : given;
+}
+
+// alpha h c, as the force pass's artificial viscosity takes it (Becker & Teschner 2007, eq. 10).
+inline double artificial_coefficient(const usph_pass_context& c, int32_t i) {
+  return usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i);
+}
+
+// One alpha h c for every particle (a uniform alpha and c): the force pass then needs no per-particle copy.
+inline bool artificial_uniform(const usph_pass_context& c) {
+  return usph::sdk::uniform(c, artificial_viscosity) && usph::sdk::uniform(c, speed_of_sound);
 }
 
 // The pair loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at load time (its 32 vector

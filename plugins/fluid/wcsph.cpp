@@ -82,32 +82,23 @@ USPH_FLUID_CLONES void density(const usph_pass_context& c) {
 void equation_of_state(const usph_pass_context& c) {
   Instance& in = instance(c);
   const double* v = usph::sdk::data(c, volume);
-  const bool z = c.dimensions == 3;
+  const bool per_particle_av = !in.dfsph && !artificial_uniform(c);
   for (int32_t i = c.begin; i < c.end; ++i) {
     PackedState& s = in.state[size_t(i)];
-    s.vx = c.velocity[0][i];
-    s.vy = c.velocity[1][i];
-    s.vz = z ? c.velocity[2][i] : 0.0;
-    s.boundary_volume = v[i];
+    if (per_particle_av) in.artificial[size_t(i)] = 0.0;
     if (is_boundary(c, i)) {
       s.pressure_term = 0.0;
       s.mirror = 0.0;
       s.wall_pressure = 0.0;
       s.visc_volume = v[i];
-      s.visc_nu = 0.0;  // set per fluid particle from its boundary_viscosity in the force pass
-      s.nu_b2 = 0.0;
-      s.mass = 0.0;
-      s.av = 0.0;
-      s.weight = 0.0;
       continue;
     }
     const double w = usph::sdk::weight(c, i);
     if (w == 0.0) {
       // A moving particle without fluid (a solid): a boundary to the fluid, moving with its own velocity.
-      s.pressure_term = s.mirror = s.visc_nu = s.nu_b2 = s.av = s.weight = 0.0;
+      s.pressure_term = s.mirror = 0.0;
       s.wall_pressure = -1.0;  // no pressure of its own: the fluid particle's is mirrored
       s.visc_volume = v[i];
-      s.mass = c.mass[i];
       continue;
     }
     double p = 0.0;
@@ -125,6 +116,7 @@ void equation_of_state(const usph_pass_context& c) {
       const double powered = gamma == 7.0 ? r4 * r2 * ratio : std::pow(ratio, gamma);
       p = std::max(0.0, rho0 * cs * cs / gamma * (powered - 1.0));
       c.pressure[i] = p;
+      if (per_particle_av) in.artificial[size_t(i)] = artificial_coefficient(c, i);
     }
     const double rho = c.density[i] > 0.0 ? c.density[i] : 1.0;
     // Solenthaler & Pajarola 2008: F_i = -sum_j (p_i/delta_i^2 + p_j/delta_j^2) grad W, delta = rho/m.
@@ -132,11 +124,6 @@ void equation_of_state(const usph_pass_context& c) {
     const double rho0 = usph::sdk::get(c, rest_density, i);
     s.mirror = tait ? rho0 * p * (1.0 / (rho * rho) + 1.0 / (rho0 * rho0)) : 0.0;
     s.visc_volume = c.mass[i] / rho;
-    s.visc_nu = usph::sdk::get(c, viscosity, i);
-    s.nu_b2 = 2.0 * usph::sdk::get(c, boundary_viscosity, i);
-    s.mass = c.mass[i];
-    s.av = tait ? usph::sdk::get(c, artificial_viscosity, i) * 0.5 * c.support * sound_speed(c, i) : 0.0;
-    s.weight = w;
     s.wall_pressure = -1.0;
   }
 }
@@ -168,6 +155,24 @@ template <class G, bool Xsph, bool Pressure, uint32_t Type>
   StateBlock g;
   const Instance& in = instance(c);
   const PackedState* st = in.state.data();
+  const double* volumes = usph::sdk::data(c, volume);
+  const double* masses = c.mass;
+  const double *vel0 = c.velocity[0], *vel1 = c.velocity[1], *vel2 = three ? c.velocity[2] : nullptr;
+  const usph_real_view weights = c.weight;
+  const usph_real_view nu_view = c.properties[viscosity.index], nu_b_view = c.properties[boundary_viscosity.index];
+  // alpha h c: one value (0 under DFSPH), or the state stage's per-particle copy.
+  const double av_uniform = in.dfsph ? 0.0 : artificial_coefficient(c, 0);
+  const bool av_one = in.dfsph || artificial_uniform(c);
+  const double* av_data = av_one ? &av_uniform : in.artificial.data();
+  const int64_t av_stride = av_one ? 0 : 1;
+  // The common case: nu, the boundary viscosity and alpha h c are one value each, written into the block once.
+  const bool constants = av_one && nu_view.stride == 0 && nu_b_view.stride == 0;
+  if (constants)
+    for (int q = 0; q < kBlock; ++q) {
+      g.av[q] = av_uniform;
+      g.visc_nu[q] = nu_view.data[0];
+      g.nu_b2[q] = 2.0 * nu_b_view.data[0];
+    }
   const usph::sdk::ContextPositions positions{c};
   const double h = 0.5 * c.support;
   const double eps2 = 0.01 * h * h;
@@ -178,7 +183,7 @@ template <class G, bool Xsph, bool Pressure, uint32_t Type>
   for (int32_t i = c.begin; i < c.end; ++i) {
     const double w = usph::sdk::weight(c, i);
     if (is_boundary(c, i)) continue;
-    const PackedState si = st[i];
+    const double vxi = vel0[i], vyi = vel1[i], vzi = three ? vel2[i] : 0.0;
     // A particle without fluid gathers only the reaction of its fluid neighbors' boundary terms: its own terms carry
     // zero weights, and its fluid properties may be stale or 0 (a set that never carried fluid), so they are made
     // finite (0 x inf would be NaN).
@@ -194,31 +199,35 @@ template <class G, bool Xsph, bool Pressure, uint32_t Type>
     const double inv_m = 1.0 / m;
     const double own_wall = rho0 * pr / (rho * rho);
     const double inv_rho0 = 1.0 / rho0;
-    const double nu = si.visc_nu;
+    const double nu = w != 0.0 ? usph::sdk::get(c, viscosity, i) : 0.0;
     const double nu_b2 = w > 0.0 ? 2.0 * usph::sdk::get(c, boundary_viscosity, i) : 0.0;
     const double inv_rho = 1.0 / rho;
-    const double av = si.av;
-    const double own_volume = si.boundary_volume;
+    const double av = w > 0.0 && !in.dfsph ? av_data[int64_t(i) * av_stride] : 0.0;
+    const double own_volume = volumes[i];
     Sums t;
     // Gather the j-side data of a block into arrays, then a loop without indirect access computes the pair
     // terms, which the compiler vectorizes (the order of the sums is fixed per build).
+    // Straight copies, no selects: a term of a boundary's or solid's mass, weight, viscosity or alpha h c carries
+    // its pair weight, 0 (PackedState above).
     auto gather = [&](int q, int32_t j) USPH_ALWAYS_INLINE {
       const PackedState& sj = st[j];
-      g.vx[q] = si.vx - sj.vx;
-      g.vy[q] = si.vy - sj.vy;
-      if constexpr (three) g.vz[q] = si.vz - sj.vz;
+      g.vx[q] = vxi - vel0[j];
+      g.vy[q] = vyi - vel1[j];
+      if constexpr (three) g.vz[q] = vzi - vel2[j];
       if constexpr (Pressure) {
         g.pressure_term[q] = sj.pressure_term;
         g.mirror[q] = sj.mirror;
-        g.av[q] = sj.av;
         g.wall_pressure[q] = sj.wall_pressure;
       }
-      g.boundary_volume[q] = sj.boundary_volume;
+      g.boundary_volume[q] = volumes[j];
       g.visc_volume[q] = sj.visc_volume;
-      g.visc_nu[q] = sj.visc_nu;
-      g.nu_b2[q] = sj.nu_b2;
-      g.mass[q] = sj.mass;
-      g.weight[q] = sj.weight;
+      if (!constants) {
+        g.av[q] = av_data[int64_t(j) * av_stride];
+        g.visc_nu[q] = nu_view.data[int64_t(j) * nu_view.stride];
+        g.nu_b2[q] = 2.0 * nu_b_view.data[int64_t(j) * nu_b_view.stride];
+      }
+      g.mass[q] = masses[j];
+      g.weight[q] = weights.data[int64_t(j) * weights.stride];
     };
     auto compute = [&](const usph::sdk::NeighborBlock<kBlock>& b, int count) USPH_ALWAYS_INLINE {
       // Locals seeded with the running sums (a reduction cannot name a captured variable).

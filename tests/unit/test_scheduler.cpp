@@ -149,6 +149,23 @@ std::unique_ptr<Simulation> run_lister(const usph_behavior_desc* d) {
 
 }  // namespace
 
+// The ABI's promise (abi.h: a weight is 0 on boundaries, always) is the host's to keep: the core refuses a
+// behavior on a boundary set, as the scene parser does, so a plugin may read a boundary's weight as 0.
+TEST(Scheduler, RefusesABehaviorOnAStaticBoundarySet) {
+  SimulationSettings s;
+  s.dimensions = 2;
+  s.spacing = 0.05;
+  Simulation sim(s);
+  const int wall = sim.add_set("wall", true);
+  const int inst = sim.add_instance("lister", sim.add_behavior(&lister_with, "toy"), {{1000, 0, 0}, {2e4, 0, 0}});
+  try {
+    sim.use(wall, inst);
+    FAIL() << "a behavior on a boundary set was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "set 'wall' is a static boundary and takes no behaviors");
+  }
+}
+
 TEST(Scheduler, BoundaryListsHoldExactlyTheBehaviorsParticlesWithinTheSupport) {
   const auto owned = run_lister(&lister_with);
   const Simulation& sim = *owned;

@@ -126,6 +126,7 @@ class Simulation {
   // One call per distinct behavior descriptor; returns its index (the same for the same descriptor).
   int add_behavior(const usph_behavior_desc* desc, const std::string& source);
   int add_instance(const std::string& name, int call, std::vector<std::array<double, 3>> values);
+  // Throws std::invalid_argument for a static boundary set (its weights are 0 for every behavior, abi.h).
   void use(int set, int instance, double weight = 1.0, std::optional<Track> track = std::nullopt);
   // Keyframes scalar property `property` of an instance (time- or channel-driven).
   void set_property_track(int instance, uint32_t property, Track track);
