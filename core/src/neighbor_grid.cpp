@@ -5,7 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include <tbb/blocked_range.h>
 #include <tbb/cache_aligned_allocator.h>
@@ -79,6 +85,67 @@ template <int D>
     keys[i] = key;
   }
 }
+#if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12 warns inside its own AVX-512 headers (_mm512_undefined_pd, its bug 105593); the code here is not at fault.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The same keys eight lanes at a time (GCC 12 does not vectorize the loop above): floor, a clamp to [0, top] done
+// in double (NaN clamps to 0, as the int64 form's "indefinite" value does), the conversion and the Morton spread.
+[[gnu::target("avx512f,avx512dq"), gnu::always_inline]] inline __m512i lane_cells(__m512d v, double o, double c,
+                                                                                double t) {
+  __m512d k = _mm512_roundscale_pd(_mm512_div_pd(_mm512_sub_pd(v, _mm512_set1_pd(o)), _mm512_set1_pd(c)),
+                                   _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  k = _mm512_max_pd(k, _mm512_setzero_pd());  // max(NaN, 0) is 0: the second operand is returned
+  k = _mm512_min_pd(k, _mm512_set1_pd(t));
+  return _mm512_cvttpd_epu64(k);
+}
+[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_step(__m512i v, int shift, uint64_t mask, bool left) {
+  const __m512i moved = left ? _mm512_slli_epi64(v, unsigned(shift)) : _mm512_srli_epi64(v, unsigned(shift));
+  return _mm512_and_si512(_mm512_or_si512(v, moved), _mm512_set1_epi64(int64_t(mask)));
+}
+[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_spread2(__m512i v) {
+  v = _mm512_and_si512(v, _mm512_set1_epi64(0xffffffffll));
+  v = lane_step(v, 16, 0x0000ffff0000ffffull, true);
+  v = lane_step(v, 8, 0x00ff00ff00ff00ffull, true);
+  v = lane_step(v, 4, 0x0f0f0f0f0f0f0f0full, true);
+  v = lane_step(v, 2, 0x3333333333333333ull, true);
+  return lane_step(v, 1, 0x5555555555555555ull, true);
+}
+[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_spread3(__m512i v) {
+  v = _mm512_and_si512(v, _mm512_set1_epi64(0x1fffffll));
+  v = lane_step(v, 32, 0x1f00000000ffffull, true);
+  v = lane_step(v, 16, 0x1f0000ff0000ffull, true);
+  v = lane_step(v, 8, 0x100f00f00f00f00full, true);
+  v = lane_step(v, 4, 0x10c30c30c30c30c3ull, true);
+  return lane_step(v, 2, 0x1249249249249249ull, true);
+}
+[[gnu::target("avx512f,avx512dq")]] void open_keys_avx512(const double* const x[3], int dims, const double* origin,
+                                                        const double* cell, const int64_t* top, int32_t begin,
+                                                        int32_t end, uint64_t* keys) {
+  const bool three = dims == 3;
+  const double t[3] = {double(top[0]), double(top[1]), three ? double(top[2]) : 0.0};
+  int32_t i = begin;
+  for (; i + 8 <= end; i += 8) {
+    const __m512i a = lane_cells(_mm512_loadu_pd(x[0] + i), origin[0], cell[0], t[0]);
+    const __m512i b = lane_cells(_mm512_loadu_pd(x[1] + i), origin[1], cell[1], t[1]);
+    __m512i key;
+    if (three) {
+      const __m512i z = lane_cells(_mm512_loadu_pd(x[2] + i), origin[2], cell[2], t[2]);
+      key = _mm512_or_si512(_mm512_or_si512(lane_spread3(a), _mm512_slli_epi64(lane_spread3(b), 1)),
+                            _mm512_slli_epi64(lane_spread3(z), 2));
+    } else {
+      key = _mm512_or_si512(lane_spread2(a), _mm512_slli_epi64(lane_spread2(b), 1));
+    }
+    _mm512_storeu_si512(keys + i, key);
+  }
+  // The tail, as the scalar form computes it.
+  if (three)
+    open_keys_d<3>(x, origin, cell, top, i, end, keys);
+  else
+    open_keys_d<2>(x, origin, cell, top, i, end, keys);
+}
+#pragma GCC diagnostic pop
+#endif
 void open_keys_portable(const double* const x[3], int dims, const double* origin, const double* cell,
                         const int64_t* top, int32_t begin, int32_t end, uint64_t* keys) {
   if (dims == 3)
@@ -96,9 +163,14 @@ void open_keys_portable(const double* const x[3], int dims, const double* origin
     open_keys_d<2>(x, origin, cell, top, begin, end, keys);
 }
 #endif
+// USPH_SIMD caps it as it caps the list forms (neighbor_list_row.cpp), so the tests run every form.
 OpenKeysFn pick_open_keys() {
 #if defined(__x86_64__) && defined(__GNUC__)
+  const char* cap = std::getenv("USPH_SIMD");
+  const std::string limit = cap ? cap : "";
   __builtin_cpu_init();
+  if ((limit.empty() || limit == "avx512") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    return open_keys_avx512;
   if (__builtin_cpu_supports("sse4.1")) return open_keys_sse41;
 #endif
   return open_keys_portable;
@@ -199,7 +271,8 @@ void NeighborGrid::compute_keys(const double* const x[3], int32_t n) {
   }
   if (!periodic_) {
     const int64_t top[3] = {extent_[0] - 1, extent_[1] - 1, extent_[2] - 1};
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 4096), [&](const tbb::blocked_range<int32_t>& r) {
+    // Chunks of 32k: the vector form does one in about 10 us, less than waking a second thread costs.
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 32768), [&](const tbb::blocked_range<int32_t>& r) {
       open_keys(x, dims, origin_.data(), cell_.data(), top, r.begin(), r.end(), keys_);
     });
     return;
