@@ -24,6 +24,17 @@ std::pair<int32_t, int32_t> NeighborGrid::block_particles(size_t b, size_t block
 // A block's estimate: the entries its particle range held at the last build (particles keep their place in the
 // sorted order, nearly), beyond the last build's count at its mean per particle; without a last build, what the
 // sinks counted.
+// Room for `entries` list entries; what the array held is not kept (every caller rewrites all of it). Growing
+// frees the old array first and adds a sixteenth, where resize() would copy into one of twice the size while the
+// old one is still held: three times the lists at the peak (NeighborGrid.GrowingListsGetRoomWithoutDoubling).
+void NeighborGrid::make_room(size_t entries) {
+  if (entries > neighbors_.capacity()) {
+    std::vector<int32_t>().swap(neighbors_);
+    neighbors_.reserve(entries + entries / 16);
+  }
+  neighbors_.resize(entries);
+}
+
 std::vector<int64_t> NeighborGrid::reserve_regions(std::vector<ListSink>& sinks, size_t block) {
   const size_t blocks = sinks.size();
   if (block_buffers_.size() < blocks) block_buffers_.resize(blocks);
@@ -50,7 +61,7 @@ std::vector<int64_t> NeighborGrid::reserve_regions(std::vector<ListSink>& sinks,
   region[blocks] = reserved;
   if (reserved > std::numeric_limits<int32_t>::max())
     throw std::runtime_error("more than 2^31 neighbor pairs: the scene is too large for int32 neighbor lists");
-  neighbors_.resize(size_t(reserved));
+  make_room(size_t(reserved));
   for (size_t b = 0; b < blocks; ++b) {
     block_buffers_[b].clear();
     sinks[b] = ListSink{neighbors_.data() + region[b], region[b + 1] - region[b], &block_buffers_[b]};
@@ -104,7 +115,7 @@ void NeighborGrid::close_up(const std::vector<ListSink>& sinks, const std::vecto
   for (size_t b = 0; b < blocks; ++b)
     if (!sinks[b].overflowed)
       block_buffers_[b].assign(neighbors_.data() + region[b], neighbors_.data() + region[b] + sinks[b].size);
-  neighbors_.resize(total);
+  make_room(total);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t b = r.begin(); b < r.end(); ++b) {
       const int32_t first = block_particles(b, block).first;

@@ -84,7 +84,7 @@ usph_status on_stage(const usph_pass_context& c, uint32_t stage) {
           return USPH_INVALID_ARGUMENT;
         }
         in.solver.entries = size_t(c.neighbor_offsets[c.particle_count]);
-        in.solver.pair_gradient.resize(in.solver.entries * c.dimensions);
+        resize_unkept(in.solver.pair_gradient, in.solver.entries * c.dimensions);
         in.solver.solids = false;
         for (int32_t i = 0; i < c.particle_count && !in.solver.solids; ++i) in.solver.solids = is_solid(c, i);
         in.solver.begin_position.resize(in.solver.solids ? 3 * size_t(c.particle_count) : 0);

@@ -119,6 +119,18 @@ struct PackedState {
   double wall_pressure;  // p_b >= 0 of a static boundary particle (Adami et al. 2012, eq. 27); -1: none (mirror)
 };
 
+// n elements whose old contents are not needed (a per-step array rewritten whole). Growing frees the old array
+// first and adds a sixteenth, where resize() would copy it into one of twice the size while still holding it: for
+// the stored gradients (12 B per list entry in 3D) that was three times the array at the peak.
+template <class T>
+void resize_unkept(std::vector<T>& v, size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(n + n / 16);
+  }
+  v.resize(n);
+}
+
 // DFSPH's per-step arrays (allocated only when it runs) and its statistics.
 struct Dfsph {
   enum Mode { divergence = 0, density = 1 } mode = density;

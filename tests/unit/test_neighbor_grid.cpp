@@ -334,6 +334,36 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   EXPECT_TRUE(stats[2].buffered);
 }
 
+// Lists that grow step by step (a fluid compressing) get room a sixteenth above the reserve, not std::vector's
+// doubling: the lists are the store's largest array after its channels (about 95 B a particle), and growing them
+// by resize() kept the old array beside one of twice the size (issue 14, mark 4).
+TEST(NeighborGrid, GrowingListsGetRoomWithoutDoubling) {
+  std::mt19937 rng(5);
+  GridSettings gs;
+  gs.dimensions = 3;
+  gs.support = 0.1;
+  ParticleStore ps;
+  fill_unit_cube(ps, 4000, rng);
+  InteractionMask mask(1);
+  NeighborGrid grid(gs);
+  std::vector<int32_t> perm;
+  size_t most = 0;
+  for (int round = 0; round < 6; ++round) {
+    // Squeezed towards the centre by 6 % a round: about 20 % more neighbors each time.
+    for (int32_t i = 0; i < ps.size(); ++i)
+      for (int a = 0; a < 3; ++a) ps.x(a)[i] = 0.5 + 0.94 * (ps.x(a)[i] - 0.5);
+    const double* xs[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    grid.sort(xs, ps.size(), perm);
+    ps.permute(perm);
+    const double* sorted[3] = {ps.x(0), ps.x(1), ps.x(2)};
+    grid.build(sorted, ps.sets(), mask, ps.size());
+    most = std::max(most, grid.neighbors().size());
+    // Room for the next build's reserve (an eighth above these lists, and 64 entries a block), and a sixteenth more.
+    EXPECT_LE(double(grid.neighbors().capacity()), 1.35 * double(grid.neighbors().size())) << "round " << round;
+  }
+  EXPECT_GT(most, size_t(40000));
+}
+
 // Many small squeezes and spreads at random places, as a fluid's large steps make them: every build closed up in
 // place around the outgrown blocks (or through buffers) equals a fresh grid's, entry for entry.
 TEST(NeighborGrid, ListsEqualAFreshBuildUnderRandomLocalSqueezes) {

@@ -157,6 +157,7 @@ class NeighborGrid {
   // neighbor_list_regions.cpp: block b's particle range; its region of neighbors_ reserved and the sinks pointed
   // at them (returns the region starts, blocks + 1); the lists closed up into CSR form with offsets_.
   std::pair<int32_t, int32_t> block_particles(size_t b, size_t block) const;
+  void make_room(size_t entries);
   std::vector<int64_t> reserve_regions(std::vector<ListSink>& sinks, size_t block);
   void close_up(const std::vector<ListSink>& sinks, const std::vector<int64_t>& region, size_t block, int32_t n);
   std::vector<std::vector<int32_t>> wide_buffers_;   // per cell, for build_wide
