@@ -125,10 +125,23 @@ void parallel_copy(const T* from, int64_t n, T* to) {
 }  // namespace
 
 template <class T>
-void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, T* tmp) {
+void Channel::permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::span<const int32_t> moved,
+                           T* tmp) {
   const int64_t n = elements_;
   for (uint32_t c = 0; c < spec_.components; ++c) {
     T* column = v.data() + c * n;
+    if (!moved.empty()) {
+      // Only the places whose particle changes: the set is closed under the permutation (a bijection), so every
+      // value gathered comes from another place of it.
+      const int64_t m = int64_t(moved.size());
+      for_chunks(m, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t k = r.begin(); k < r.end(); ++k) tmp[k] = column[new_to_old[size_t(moved[size_t(k)])]];
+      });
+      for_chunks(m, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t k = r.begin(); k < r.end(); ++k) column[moved[size_t(k)]] = tmp[k];
+      });
+      continue;
+    }
     for_chunks(n, parallel_grain, [&](const tbb::blocked_range<int64_t>& r) {
       for (int64_t i = r.begin(); i < r.end(); ++i) tmp[i] = column[new_to_old[size_t(i)]];
     });
@@ -164,7 +177,7 @@ void Channel::remap_indices(std::span<const int32_t> old_to_new) {
 }
 
 void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new,
-                      PermuteScratch& scratch) {
+                      PermuteScratch& scratch, std::span<const int32_t> moved) {
   if (spec_.ragged) {
     std::vector<int32_t>& next = scratch.offsets;
     next.assign(new_to_old.size() + 1, 0);
@@ -182,11 +195,12 @@ void Channel::permute(std::span<const int32_t> new_to_old, std::span<const int32
     }
     offsets_.swap(next);
   } else {
+    const int64_t tmp = moved.empty() ? elements_ : int64_t(moved.size());
     switch (spec_.type) {
-      case ChannelType::real: permute_flat(reals_, new_to_old, scratch.room(scratch.reals, elements_)); break;
+      case ChannelType::real: permute_flat(reals_, new_to_old, moved, scratch.room(scratch.reals, tmp)); break;
       case ChannelType::int32:
-      case ChannelType::particle_index: permute_flat(ints_, new_to_old, scratch.room(scratch.ints, elements_)); break;
-      case ChannelType::int64: permute_flat(longs_, new_to_old, scratch.room(scratch.longs, elements_)); break;
+      case ChannelType::particle_index: permute_flat(ints_, new_to_old, moved, scratch.room(scratch.ints, tmp)); break;
+      case ChannelType::int64: permute_flat(longs_, new_to_old, moved, scratch.room(scratch.longs, tmp)); break;
     }
   }
   if (spec_.type == ChannelType::particle_index) remap_indices(old_to_new);
@@ -288,21 +302,32 @@ void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   moving_.clear();
   for (size_t k = 0; k < channels_.size(); ++k)
     if (channels_[k].spec().persistent || channels_[k].spec().ragged) moving_.push_back(k);
-  // One lend holds the inverse permutation and, for a large store, the gather buffer of the widest component.
+  // One lend holds the inverse permutation, the places whose particle changes and, for a large store, the gather
+  // buffer of the widest component.
   const bool large = size_ > parallel_grain;
   size_t widest = 0;
   if (large)
     for (const size_t k : moving_)
       widest = std::max(widest, size_t(channels_[k].elements()) * channels_[k].element_bytes());
-  const size_t inverse_bytes = ScratchArena::aligned(new_to_old.size() * sizeof(int32_t));
-  auto* lent = static_cast<std::byte*>(scratch().lend(inverse_bytes + widest));
+  const size_t index_bytes = ScratchArena::aligned(new_to_old.size() * sizeof(int32_t));
+  auto* lent = static_cast<std::byte*>(scratch().lend(2 * index_bytes + widest));
   int32_t* inverse = reinterpret_cast<int32_t*>(lent);
-  for (size_t i = 0; i < new_to_old.size(); ++i) inverse[size_t(new_to_old[i])] = int32_t(i);
+  int32_t* changed = reinterpret_cast<int32_t*>(lent + index_bytes);
+  size_t changes = 0;
+  for (size_t i = 0; i < new_to_old.size(); ++i) {
+    inverse[size_t(new_to_old[i])] = int32_t(i);
+    changed[changes] = int32_t(i);
+    changes += new_to_old[i] != int32_t(i) ? 1 : 0;
+  }
   const std::span<const int32_t> old_to_new(inverse, new_to_old.size());
+  // The flat channels move only the changed places when they are at most half (after a sort that merged a few
+  // particles that changed cell into the rest, about a sixth on the 2D dam break); past that a full gather streams.
+  const std::span<const int32_t> moved =
+      2 * changes <= new_to_old.size() ? std::span<const int32_t>(changed, changes) : std::span<const int32_t>();
   if (large) {
-    permute_scratch_.lent = lent + inverse_bytes;
+    permute_scratch_.lent = lent + 2 * index_bytes;
     permute_scratch_.lent_bytes = widest;
-    for (const size_t k : moving_) channels_[k].permute(new_to_old, old_to_new, permute_scratch_);
+    for (const size_t k : moving_) channels_[k].permute(new_to_old, old_to_new, permute_scratch_, moved);
     permute_scratch_.lent = nullptr;
     return;
   }
@@ -311,7 +336,7 @@ void ParticleStore::permute(std::span<const int32_t> new_to_old) {
   thread_scratch_.resize(size_t(tbb::this_task_arena::max_concurrency()));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, moving_.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     Channel::PermuteScratch& scratch = thread_scratch_[size_t(tbb::this_task_arena::current_thread_index())];
-    for (size_t q = r.begin(); q < r.end(); ++q) channels_[moving_[q]].permute(new_to_old, old_to_new, scratch);
+    for (size_t q = r.begin(); q < r.end(); ++q) channels_[moving_[q]].permute(new_to_old, old_to_new, scratch, moved);
   });
 }
 

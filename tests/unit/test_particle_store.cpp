@@ -8,9 +8,13 @@
 
 using namespace usph::core;
 
-TEST(ParticleStore, EveryChannelFollowsAPermutation) {
+namespace {
+
+// Tags every channel of a store of n particles by global id, applies 20 permutations from make(rng, n), and checks
+// that every value followed its particle.
+template <class MakePermutation>
+void check_every_channel_follows(int32_t n, MakePermutation make) {
   ParticleStore ps;
-  const int32_t n = 257;
   ps.append(n);
   ChannelSpec vec{"vec", "", "", ChannelType::real, 3};
   ChannelSpec idx{"partner", "", "", ChannelType::particle_index, 1};
@@ -34,12 +38,7 @@ TEST(ParticleStore, EveryChannelFollowsAPermutation) {
     }
   }
   std::mt19937 rng(42);
-  for (int round = 0; round < 20; ++round) {
-    std::vector<int32_t> perm(n);
-    std::iota(perm.begin(), perm.end(), 0);
-    std::shuffle(perm.begin(), perm.end(), rng);
-    ps.permute(perm);
-  }
+  for (int round = 0; round < 20; ++round) ps.permute(make(rng, n));
   std::vector<int32_t> index_of(n);
   for (int32_t i = 0; i < n; ++i) index_of[size_t(ps.ids()[i] - 1000)] = i;
   for (int32_t i = 0; i < n; ++i) {
@@ -54,6 +53,38 @@ TEST(ParticleStore, EveryChannelFollowsAPermutation) {
       EXPECT_EQ(ps.channel(cw).reals()[ps.channel(cw).offsets()[size_t(i)] + e], g + 0.25 * e);
     }
   }
+}
+
+// A shuffle of every place.
+std::vector<int32_t> shuffled(std::mt19937& rng, int32_t n) {
+  std::vector<int32_t> perm(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  return perm;
+}
+
+// What a sort that merges a few movers gives: short runs rotated by one place, the rest in place (well under half
+// the places change, so the flat channels move only those).
+std::vector<int32_t> few_places(std::mt19937& rng, int32_t n) {
+  std::vector<int32_t> perm(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::uniform_int_distribution<int32_t> at(0, n - 9);
+  for (int r = 0; r < 3 + n / 500; ++r) {
+    const int32_t a = at(rng);
+    std::rotate(perm.begin() + a, perm.begin() + a + 1, perm.begin() + a + 8);
+  }
+  return perm;
+}
+
+}  // namespace
+
+TEST(ParticleStore, EveryChannelFollowsAPermutation) { check_every_channel_follows(257, shuffled); }
+
+// The path that moves only the changed places, for a store whose channels go side by side and for one large enough
+// that each component is split across threads.
+TEST(ParticleStore, EveryChannelFollowsAPermutationOfAFewPlaces) {
+  check_every_channel_follows(257, few_places);
+  check_every_channel_follows(40000, few_places);
 }
 
 TEST(ParticleStore, ConflictingRedeclarationNamesBothShapes) {

@@ -95,11 +95,14 @@ class Channel {
   };
   // new_to_old[i] is the old index of the particle that becomes i; old_to_new its inverse. The data stay where
   // they are (each component is gathered into the scratch and copied back), so pointers to them stay valid.
-  void permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new, PermuteScratch& scratch);
+  // moved: the places i with new_to_old[i] != i, ascending, when a flat channel should move only those (empty:
+  // every place). Ragged channels move whole.
+  void permute(std::span<const int32_t> new_to_old, std::span<const int32_t> old_to_new, PermuteScratch& scratch,
+               std::span<const int32_t> moved = {});
 
  private:
   template <class T>
-  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, T* tmp);
+  void permute_flat(std::vector<T>& v, std::span<const int32_t> new_to_old, std::span<const int32_t> moved, T* tmp);
   template <class T>
   void permute_ragged(std::vector<T>& v, std::span<const int32_t> new_to_old,
                       const std::vector<int32_t>& new_offsets, T* tmp);
