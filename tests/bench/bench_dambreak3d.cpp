@@ -3,7 +3,8 @@
 // per step, and ns per particle-neighbor interaction per core for the density and force passes:
 //   ns = pass wall time x threads / (steps x fluid particles x mean neighbors);
 // then the neighbor stage's share of the step and its parts (key sort, store permutation, list build), and the
-// process's peak resident set per fluid particle so far (run the largest size alone for its own figure).
+// peak resident set per fluid particle of that row's run: the kernel's high-water mark is reset before each row
+// (/proc/self/clear_refs); where it cannot be, the process's peak so far, and the header says so.
 // Usage: bench_dambreak3d [--sizes 30000,100000,300000] [--steps 30] [--threads 1,2]
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <tbb/global_control.h>
@@ -21,6 +23,31 @@
 #include "scene.hpp"
 
 namespace {
+
+// Resets the kernel's peak resident set to the current one (Linux 4.0+), after handing freed heap back, so a row's
+// peak is its own run's and not an earlier, larger row's or its leftovers. False where that is refused.
+bool reset_peak() {
+  malloc_trim(0);
+  std::FILE* f = std::fopen("/proc/self/clear_refs", "w");
+  if (!f) return false;
+  const bool ok = std::fputs("5", f) >= 0;
+  return std::fclose(f) == 0 && ok;
+}
+
+// The peak resident set in bytes: VmHWM (which reset_peak resets), else getrusage's process-long peak.
+double peak_bytes() {
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    double kb = -1.0;
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "VmHWM: %lf kB", &kb) == 1) break;
+    std::fclose(f);
+    if (kb >= 0.0) return kb * 1024.0;
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_maxrss) * 1024.0;  // Linux: kilobytes
+}
 
 std::vector<double> parse_list(const char* s) {
   std::vector<double> out;
@@ -83,12 +110,10 @@ void run(usph::host::PluginLoader& loader, int fluid_target, int steps, int thre
   // Shares of the step: the neighbor stage's key sort, permutation of the store and list build.
   const double sort_share = (parts.sort - parts0.sort) / k / step_s, perm_share = (parts.permute - parts0.permute) / k / step_s;
   const double list_share = (parts.lists - parts0.lists) / k / step_s;
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  const double peak_bytes = double(ru.ru_maxrss) * 1024.0;  // Linux: kilobytes; the process's peak so far
+  const double peak = peak_bytes();
   std::printf("%8d %9d %7d %5.0f %10.4f %10.3f %6.1f %10.2f %10.2f %8.0f %% %5.0f %% %5.0f %% %5.0f %% %8.0f\n", fluid_n,
               sim.particles().size(), threads, k, step_s, 1e6 * step_s / fluid_n, nb, ns_density, ns_forces,
-              100 * neighbor_share, 100 * sort_share, 100 * perm_share, 100 * list_share, peak_bytes / fluid_n);
+              100 * neighbor_share, 100 * sort_share, 100 * perm_share, 100 * list_share, peak / fluid_n);
   std::fflush(stdout);
 }
 
@@ -120,7 +145,13 @@ int main(int argc, char** argv) {
   std::printf("%8s %9s %7s %5s %10s %10s %6s %10s %10s %9s %7s %7s %7s %8s\n", "fluid", "particles", "threads", "steps",
               "s/step", "us/fl/step", "nbrs", "ns/int den", "ns/int frc", "nbr share", "sort", "permute", "lists",
               "peak B/fl");
+  bool own_peaks = true;
   for (double n : sizes)
-    for (double t : threads) run(loader, int(n), steps, int(t));
+    for (double t : threads) {
+      own_peaks = reset_peak() && own_peaks;
+      run(loader, int(n), steps, int(t));
+    }
+  if (!own_peaks)
+    std::printf("(the peak could not be reset between rows: each row's peak is the process's so far)\n");
   return 0;
 }
