@@ -96,15 +96,35 @@ void NeighborGrid::close_up(const std::vector<ListSink>& sinks, const std::vecto
     in_place = sinks[b].overflowed ? to + sinks[b].size <= region[b + 1] : to <= region[b];
   }
   if (in_place) {
-    for (size_t b = 0; b < blocks; ++b) {
-      int32_t* to = neighbors_.data() + offsets_[size_t(block_particles(b, block).first)];
+    auto destination = [&](size_t b) {
+      return b < blocks ? int64_t(offsets_[size_t(block_particles(b, block).first)]) : int64_t(total);
+    };
+    auto move_block = [&](size_t b) {
+      int32_t* to = neighbors_.data() + destination(b);
       if (sinks[b].overflowed) {
         std::copy(block_buffers_[b].begin(), block_buffers_[b].end(), to);
         std::vector<int32_t>().swap(block_buffers_[b]);
-        continue;
+        return;
       }
       const int32_t* from = neighbors_.data() + region[b];
       if (from != to && sinks[b].size > 0) std::memmove(to, from, size_t(sinks[b].size) * sizeof(int32_t));
+    };
+    // In rounds of blocks [b0, b1) whose destinations all end below region[b0], where the round's first source
+    // starts: no block of a round writes where another of it still reads, so a round's blocks move in parallel
+    // (the closing-up was one serial memmove, 7 % of a 2-thread step at 100k particles). The slack makes a round
+    // about an eighth of the blocks before it, so there are a few dozen rounds; the short ones run inline.
+    for (size_t b0 = 0; b0 < blocks;) {
+      size_t b1 = b0 + 1;
+      while (b1 < blocks && destination(b1 + 1) <= region[b0]) ++b1;
+      if (b1 - b0 > 1 && destination(b1) - destination(b0) >= (int64_t(1) << 16)) {
+        ++last_build_.parallel_rounds;
+        tbb::parallel_for(tbb::blocked_range<size_t>(b0, b1, 1), [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t b = r.begin(); b < r.end(); ++b) move_block(b);
+        });
+      } else {
+        for (size_t b = b0; b < b1; ++b) move_block(b);
+      }
+      b0 = b1;
     }
     neighbors_.resize(total);
     return;

@@ -334,6 +334,27 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
   EXPECT_TRUE(stats[2].buffered);
 }
 
+// A build large enough that the closing-up moves rounds of blocks in parallel (a round of at least 2^16 entries)
+// equals a fresh grid's first build, entry for entry, also when particles crowd so that blocks outgrow their regions.
+TEST(NeighborGrid, ListsClosedUpInParallelRoundsEqualAFreshBuild) {
+  std::mt19937 rng(31);
+  GridSettings gs;
+  gs.dimensions = 3;
+  gs.support = 0.062;  // about 30 neighbors at 30,000 particles in the unit cube
+  ParticleStore ps;
+  fill_unit_cube(ps, 30000, rng);
+  InteractionMask mask(1);
+  NeighborGrid warm(gs);
+  int parallel = 0;
+  for (int round = 0; round < 3; ++round) {
+    if (round == 2)
+      for (int32_t i = 0; i < ps.size(); ++i)
+        for (int a = 0; a < 3; ++a) ps.x(a)[i] = 0.5 + 0.97 * (ps.x(a)[i] - 0.5);
+    parallel += rebuild_and_compare_with_fresh(warm, ps, gs, mask, round).parallel_rounds;
+  }
+  EXPECT_GE(parallel, 1) << "no round was closed up in parallel: the test does not reach that path";
+}
+
 // Lists that grow step by step (a fluid compressing) get room a sixteenth above the reserve, not std::vector's
 // doubling: the lists are the store's largest array after its channels (about 95 B a particle), and growing them
 // by resize() kept the old array beside one of twice the size (issue 14, mark 4).

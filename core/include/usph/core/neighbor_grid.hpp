@@ -82,6 +82,7 @@ class NeighborGrid {
   struct ListBuildStats {
     int32_t outgrown_blocks = 0;
     bool buffered = false;
+    int32_t parallel_rounds = 0;  // rounds of blocks closed up in parallel (neighbor_list_regions.cpp)
   };
   const ListBuildStats& last_list_build() const { return last_build_; }
   // The vector form the list build runs ("avx512", "avx2" or "sse2"): the widest the CPU has, picked at load
