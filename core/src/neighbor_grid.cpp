@@ -99,25 +99,24 @@ template <int D>
   k = _mm512_min_pd(k, _mm512_set1_pd(t));
   return _mm512_cvttpd_epu64(k);
 }
-[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_step(__m512i v, int shift, uint64_t mask, bool left) {
-  const __m512i moved = left ? _mm512_slli_epi64(v, unsigned(shift)) : _mm512_srli_epi64(v, unsigned(shift));
-  return _mm512_and_si512(_mm512_or_si512(v, moved), _mm512_set1_epi64(int64_t(mask)));
-}
-[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_spread2(__m512i v) {
-  v = _mm512_and_si512(v, _mm512_set1_epi64(0xffffffffll));
-  v = lane_step(v, 16, 0x0000ffff0000ffffull, true);
-  v = lane_step(v, 8, 0x00ff00ff00ff00ffull, true);
-  v = lane_step(v, 4, 0x0f0f0f0f0f0f0f0full, true);
-  v = lane_step(v, 2, 0x3333333333333333ull, true);
-  return lane_step(v, 1, 0x5555555555555555ull, true);
-}
-[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_spread3(__m512i v) {
-  v = _mm512_and_si512(v, _mm512_set1_epi64(0x1fffffll));
-  v = lane_step(v, 32, 0x1f00000000ffffull, true);
-  v = lane_step(v, 16, 0x1f0000ff0000ffull, true);
-  v = lane_step(v, 8, 0x100f00f00f00f00full, true);
-  v = lane_step(v, 4, 0x10c30c30c30c30c3ull, true);
-  return lane_step(v, 2, 0x1249249249249249ull, true);
+// The Morton spread of spread2 / spread3 above, per lane: after the first mask, each step is v = (v | v << s) & m.
+struct SpreadStep {
+  int shift;
+  uint64_t mask;
+};
+constexpr SpreadStep spread2_steps[] = {{16, 0x0000ffff0000ffffull}, {8, 0x00ff00ff00ff00ffull},
+                                        {4, 0x0f0f0f0f0f0f0f0full},  {2, 0x3333333333333333ull},
+                                        {1, 0x5555555555555555ull}};
+constexpr SpreadStep spread3_steps[] = {{32, 0x1f00000000ffffull}, {16, 0x1f0000ff0000ffull},
+                                        {8, 0x100f00f00f00f00full}, {4, 0x10c30c30c30c30c3ull},
+                                        {2, 0x1249249249249249ull}};
+template <int D>
+[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i lane_spread(__m512i v) {
+  v = _mm512_and_si512(v, _mm512_set1_epi64(D == 3 ? 0x1fffffll : 0xffffffffll));
+  for (const SpreadStep& s : D == 3 ? spread3_steps : spread2_steps)
+    v = _mm512_and_si512(_mm512_or_si512(v, _mm512_slli_epi64(v, unsigned(s.shift))),
+                         _mm512_set1_epi64(int64_t(s.mask)));
+  return v;
 }
 [[gnu::target("avx512f,avx512dq")]] void open_keys_avx512(const double* const x[3], int dims, const double* origin,
                                                         const double* cell, const int64_t* top, int32_t begin,
@@ -131,10 +130,10 @@ template <int D>
     __m512i key;
     if (three) {
       const __m512i z = lane_cells(_mm512_loadu_pd(x[2] + i), origin[2], cell[2], t[2]);
-      key = _mm512_or_si512(_mm512_or_si512(lane_spread3(a), _mm512_slli_epi64(lane_spread3(b), 1)),
-                            _mm512_slli_epi64(lane_spread3(z), 2));
+      key = _mm512_or_si512(_mm512_or_si512(lane_spread<3>(a), _mm512_slli_epi64(lane_spread<3>(b), 1)),
+                            _mm512_slli_epi64(lane_spread<3>(z), 2));
     } else {
-      key = _mm512_or_si512(lane_spread2(a), _mm512_slli_epi64(lane_spread2(b), 1));
+      key = _mm512_or_si512(lane_spread<2>(a), _mm512_slli_epi64(lane_spread<2>(b), 1));
     }
     _mm512_storeu_si512(keys + i, key);
   }
