@@ -257,6 +257,14 @@ static void fill_unit_cube(ParticleStore& ps, int32_t n, std::mt19937& rng) {
   }
 }
 
+// 3D grid settings for a support H.
+static GridSettings settings_3d(double support) {
+  GridSettings gs;
+  gs.dimensions = 3;
+  gs.support = support;
+  return gs;
+}
+
 // One warm build: sorts and permutes the store with `warm`, then builds its lists; returns how that build closed up.
 // Then a fresh grid lists the same sorted store, and the two must agree entry for entry.
 NeighborGrid::ListBuildStats rebuild_and_compare_with_fresh(NeighborGrid& warm, ParticleStore& ps,
@@ -338,9 +346,7 @@ TEST(NeighborGrid, ListsEqualAFreshBuildWhenDensityAndCountChange) {
 // equals a fresh grid's first build, entry for entry, also when particles crowd so that blocks outgrow their regions.
 TEST(NeighborGrid, ListsClosedUpInParallelRoundsEqualAFreshBuild) {
   std::mt19937 rng(31);
-  GridSettings gs;
-  gs.dimensions = 3;
-  gs.support = 0.062;  // about 30 neighbors at 30,000 particles in the unit cube
+  const GridSettings gs = settings_3d(0.062);  // about 30 neighbors at 30,000 particles in the unit cube
   ParticleStore ps;
   fill_unit_cube(ps, 30000, rng);
   InteractionMask mask(1);
@@ -360,9 +366,7 @@ TEST(NeighborGrid, ListsClosedUpInParallelRoundsEqualAFreshBuild) {
 // by resize() kept the old array beside one of twice the size (issue 14, mark 4).
 TEST(NeighborGrid, GrowingListsGetRoomWithoutDoubling) {
   std::mt19937 rng(5);
-  GridSettings gs;
-  gs.dimensions = 3;
-  gs.support = 0.1;
+  const GridSettings gs = settings_3d(0.1);
   ParticleStore ps;
   fill_unit_cube(ps, 4000, rng);
   InteractionMask mask(1);
