@@ -1,6 +1,7 @@
 add_library(usph_core STATIC
   src/particle_store.cpp
   src/timeline.cpp
+  src/cell_keys.cpp
   src/neighbor_grid.cpp
   src/neighbor_list_regions.cpp
   src/neighbor_list_row.cpp

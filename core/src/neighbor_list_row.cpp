@@ -102,14 +102,12 @@ template <bool Z>
 }
 #endif
 
-// The environment variable USPH_SIMD=avx2 or sse2 caps the form, so the tests can run every form the CPU has.
 template <bool Z>
 ListRowFn pick_list_row() {
 #if defined(__x86_64__) && defined(__GNUC__)
-  const char* cap = std::getenv("USPH_SIMD");
-  const std::string limit = cap ? cap : "";
+  const std::string limit = simd_cap();
   __builtin_cpu_init();
-  if ((limit.empty() || limit == "avx512") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
+  if (limit == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
     return list_row_avx512<Z>;
   if (limit != "sse2" && __builtin_cpu_supports("avx2")) return list_row_avx2<Z>;
 #endif
@@ -117,6 +115,11 @@ ListRowFn pick_list_row() {
 }
 
 }  // namespace
+
+std::string simd_cap() {
+  const char* cap = std::getenv("USPH_SIMD");
+  return cap && *cap ? cap : "avx512";
+}
 
 const ListRowFn list_row_3d = pick_list_row<true>();
 const ListRowFn list_row_2d = pick_list_row<false>();

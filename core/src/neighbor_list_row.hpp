@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace usph::core::detail {
 
@@ -16,5 +17,8 @@ extern const ListRowFn list_row_3d;
 extern const ListRowFn list_row_2d;
 // "avx512", "avx2", "sse2" or "scalar": the form picked (USPH_SIMD=avx2 or sse2 caps it).
 const char* list_row_form();
+// The widest vector form the environment variable USPH_SIMD allows: "avx512" (also when unset), "avx2" or "sse2",
+// so the tests can run every form the CPU has. Read at load time by every form picker of the core.
+std::string simd_cap();
 
 }  // namespace usph::core::detail
